@@ -1,0 +1,152 @@
+# deltasim: a simulated Intel Touchstone Delta running a sort-last renderer.
+#
+# One configuration is built per build directory, so that gcc and clang, -O0
+# and -O2, and both context-switch back ends can live side by side:
+#   make                       ./deltasim (gcc -O2, fast context switch)
+#   make CC=clang OPT=-O0      build/clang-O0-asm/deltasim
+#   make CTX=ucontext          build/gcc-O2-ucontext/deltasim
+#   make SAN=asan              AddressSanitizer + UBSan build
+# Floating point: -ffp-contract=off and no -march=native, so that every
+# build computes the same bits (docs/determinism.md).
+
+CC      ?= gcc
+OPT     ?= -O2
+CTX     ?= asm
+SAN     ?=
+
+ifeq ($(origin CC),default)
+CC := gcc
+endif
+
+BUILD   ?= build/$(notdir $(CC))$(subst -,,$(OPT))-$(CTX)$(if $(SAN),-$(SAN))
+PKGS    := cglm OpenEXR libpng inih
+
+CFLAGS_BASE = -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -g \
+              -ffp-contract=off -fno-fast-math $(OPT) -I.
+ifeq ($(CTX),ucontext)
+CFLAGS_BASE += -DSIM_CTX_UCONTEXT
+endif
+ifeq ($(SAN),asan)
+CFLAGS_BASE += -fsanitize=address,undefined -fno-omit-frame-pointer \
+               -fno-sanitize-recover=undefined
+LDFLAGS_SAN  = -fsanitize=address,undefined
+endif
+
+# pkg-config is read lazily (recursive '=') so that 'make deps' can install
+# the packages before anything asks for their flags.
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
+PKG_LIBS   = $(shell pkg-config --libs cglm libpng inih) -lOpenEXRCore -lm -lpthread
+CFLAGS     = $(CFLAGS_BASE) $(PKG_CFLAGS) $(EXTRA_CFLAGS)
+LDLIBS     = $(LDFLAGS_SAN) $(PKG_LIBS)
+
+LIB_DIRS  := sim machine render compose scenes
+LIB_SRC   := $(foreach d,$(LIB_DIRS),$(wildcard $(d)/*.c))
+ASM_SRC   := $(wildcard sim/*.S)
+CLI_SRC   := $(wildcard cli/*.c)
+UNIT_SRC  := $(wildcard tests/unit/*.c)
+BENCH_SRC := $(wildcard tests/bench/bench_*.c)
+
+LIB_OBJ   = $(LIB_SRC:%.c=$(BUILD)/%.o) $(ASM_SRC:%.S=$(BUILD)/%.o)
+CLI_OBJ   = $(CLI_SRC:%.c=$(BUILD)/%.o)
+UNIT_OBJ  = $(UNIT_SRC:%.c=$(BUILD)/%.o)
+LIB_A     = $(BUILD)/libdeltasim.a
+
+.PHONY: all deps test test-unit test-asan test-cli test-run bench bench-render \
+        bench-engine bench-sim fuzz golden-check golden-update golden-all \
+        calibrate reproduce clean
+
+all: deltasim
+
+deltasim: $(BUILD)/deltasim
+	cp $< $@
+
+$(BUILD)/deltasim: $(CLI_OBJ) $(LIB_A)
+	$(CC) -o $@ $(CLI_OBJ) $(LIB_A) $(LDLIBS)
+
+$(LIB_A): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/%.o: %.S
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/unit_tests: $(UNIT_OBJ) $(LIB_A)
+	$(CC) -o $@ $(UNIT_OBJ) $(LIB_A) $(LDLIBS) -lcriterion
+
+$(BUILD)/bench_%: $(BUILD)/tests/bench/bench_%.o $(LIB_A)
+	$(CC) -o $@ $< $(LIB_A) $(LDLIBS)
+
+-include $(shell find build -name '*.d' 2>/dev/null)
+
+# ---------------------------------------------------------------- packages
+DEB_PKGS := build-essential pkg-config clang libclang-rt-dev libcglm-dev \
+            libopenexr-dev libpng-dev libinih-dev libcriterion-dev gnuplot-nox
+
+deps:
+	@missing=""; for p in $(DEB_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing$$missing"; \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps: all Debian packages present"; fi
+
+# ---------------------------------------------------------------- tests
+# 'make test' installs what is missing, then runs every suite (unit tests in
+# the default build and under ASan+UBSan, command-line tests, golden
+# outputs) and closes with one line 'N passed, N failed'.
+test:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory test-run
+
+test-run: all $(BUILD)/unit_tests
+	@$(MAKE) --no-print-directory SAN=asan CTX=ucontext OPT=-O1 asan-build
+	@bash tests/run-suite.sh $(BUILD)/unit_tests \
+	    build/$(notdir $(CC))O1-ucontext-asan/unit_tests
+
+asan-build: $(BUILD)/unit_tests $(BUILD)/deltasim
+
+test-unit: $(BUILD)/unit_tests
+	$(BUILD)/unit_tests
+
+test-asan:
+	@$(MAKE) --no-print-directory SAN=asan CTX=ucontext OPT=-O1 asan-build
+	build/$(notdir $(CC))O1-ucontext-asan/unit_tests
+
+test-cli: all
+	bash tests/run-suite.sh --cli-only
+
+# ---------------------------------------------------------------- benchmarks
+bench: bench-render bench-engine bench-sim
+
+bench-render: all $(BUILD)/bench_render
+	$(BUILD)/bench_render
+
+bench-engine: $(BUILD)/bench_engine
+	$(BUILD)/bench_engine
+
+bench-sim: all
+	bash tests/bench/bench_sim.sh
+
+# ---------------------------------------------------------------- fuzzing
+FUZZ_SECONDS ?= 60
+fuzz:
+	@$(MAKE) --no-print-directory CC=clang OPT=-O1 \
+	    EXTRA_CFLAGS='-fsanitize=fuzzer-no-link,address' \
+	    BUILD=build/fuzz build/fuzz/libdeltasim.a
+	clang -std=c11 -D_GNU_SOURCE -O1 -g -I. $(PKG_CFLAGS) -fsanitize=fuzzer,address \
+	    tests/fuzz/fuzz_nff.c build/fuzz/libdeltasim.a $(PKG_LIBS) -o build/fuzz/fuzz_nff
+	@mkdir -p build/fuzz/corpus
+	cp tests/fixtures/*.nff build/fuzz/corpus/
+	build/fuzz/fuzz_nff -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
+	    -rss_limit_mb=2048 build/fuzz/corpus
+
+clean:
+	rm -rf build deltasim

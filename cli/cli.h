@@ -1,0 +1,36 @@
+/* cli.h: the deltasim program's subcommands and the helpers they share.
+ *
+ * Each subcommand lives in its own cmd_NAME.c and is registered once in the
+ * table in main.c. Exit status, everywhere: 0 success (also a run that does
+ * not fit in memory: that is a result), 1 internal failure, 2 bad input or
+ * arguments. Errors go to stderr, results to stdout.
+ */
+#ifndef CLI_H
+#define CLI_H
+
+#include <stdio.h>
+
+#include "scenes/scene.h"
+
+enum { CLI_OK = 0, CLI_INTERNAL = 1, CLI_USAGE = 2 };
+
+typedef struct cli_command {
+    const char *name;
+    int (*run)(int argc, char **argv);   /* argv[0] is the command name */
+    const char *synopsis;
+} cli_command;
+
+/* Print "deltasim: <message>" to stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Scene options (--size, --board, --ground, --two-sided, --deal), the same
+ * on every command that takes a scene. Looks at argv[*i]: returns 1 and
+ * advances *i past the option and its value when it is one, 0 when it is
+ * not a scene option, -1 after printing an error for a bad value. */
+int cli_scene_option(scene_options *o, int argc, char **argv, int *i);
+extern const char cli_scene_usage[];
+
+/* The subcommands. */
+int cmd_scene(int argc, char **argv);
+
+#endif

@@ -1,0 +1,43 @@
+/* main.c: deltasim's entry point, a table of subcommands and a dispatch. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+static const cli_command commands[] = {
+    {"scene",  cmd_scene,  "SCENE [scene options] [--json] [--nff-out F]"},
+
+};
+static const size_t ncommands = sizeof commands / sizeof commands[0];
+
+/* Print "deltasim: <message>" and a newline to stderr. */
+void cli_error(const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("deltasim: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+/* Print the list of subcommands to f. */
+static void usage(FILE *f) {
+    fputs("usage: deltasim COMMAND [options]\n\ncommands:\n", f);
+    for (size_t i = 0; i < ncommands; i++)
+        fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].synopsis);
+    fprintf(f, "\nscene options: %s\n", cli_scene_usage);
+}
+
+/* Find the subcommand named by argv[1] and run it with the rest. */
+int main(int argc, char **argv) {
+    if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? CLI_USAGE : CLI_OK;
+    }
+    for (size_t i = 0; i < ncommands; i++)
+        if (!strcmp(argv[1], commands[i].name))
+            return commands[i].run(argc - 1, argv + 1);
+    cli_error("unknown command '%s' (try 'deltasim --help')", argv[1]);
+    return CLI_USAGE;
+}

@@ -1,0 +1,86 @@
+/* scene.h: the scene every other layer draws, as SPD describes it.
+ *
+ * A scene is a flat list of triangles (per-vertex positions and normals, one
+ * material each), the materials, the NFF view, the lights, the background
+ * and the resolution. Generators (teapot, tree) and the NFF reader all fill
+ * this one type; the renderer and the composition schemes only read it.
+ * The index of a triangle in `tris` is its global identity: the renderer
+ * breaks Z ties by it, so it must not depend on how triangles are dealt.
+ */
+#ifndef SCENE_H
+#define SCENE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* Bytes one triangle occupies in the paper's renderer (Table 1: 159,600
+ * teapot triangles = 7.3 MB). Used for the `bytes` statistic and by the
+ * machine's memory accounting. */
+#define SCENE_TRIANGLE_BYTES 48
+
+typedef struct scene_material {
+    float color[3];      /* f r g b                                  */
+    float kd, ks;        /* diffuse and specular coefficients        */
+    float shine;         /* Phong exponent                           */
+    float transmittance; /* T: NFF says T > 0 means two-sided        */
+    float ior;           /* index of refraction (kept for NFF output) */
+    bool two_sided;      /* draw and light both sides                */
+} scene_material;
+
+typedef struct scene_tri {
+    float p[3][3];       /* vertex positions, in SPD's vertex order  */
+    float n[3][3];       /* vertex normals (unit length)             */
+    uint32_t material;   /* index into scene.mats                    */
+} scene_tri;
+
+typedef struct scene_light {
+    float pos[3];
+    float color[3];      /* 1 1 1 when the NFF gives none            */
+} scene_light;
+
+typedef struct scene_view {
+    float from[3], at[3], up[3];
+    float angle_deg;     /* full vertical field of view              */
+    float hither;        /* near plane distance                      */
+    int width, height;   /* resolution in pixels                     */
+} scene_view;
+
+typedef struct scene {
+    char name[64];            /* "teapot", "tree" or the file's base name */
+    scene_tri *tris;
+    size_t ntris;
+    size_t nobject_tris;      /* triangles of the object itself, without
+                                 the checkerboard / ground extras       */
+    scene_material *mats;
+    size_t nmats;
+    scene_light *lights;
+    size_t nlights;
+    float background[3];
+    scene_view view;
+} scene;
+
+/* What selects and shapes a scene: the same options on every command. */
+typedef struct scene_options {
+    const char *source;  /* "teapot", "tree" or a path to an .nff file   */
+    int size;            /* --size N; 0 = the paper's size (50, 10)      */
+    bool board;          /* --board: the teapot's checkerboard           */
+    int ground;          /* --ground on|off: 1, 0; -1 = the default      */
+    bool two_sided;      /* --two-sided: every material two-sided        */
+    int deal;            /* --deal G; 0 = the reproduction's default     */
+} scene_options;
+
+/* Build or load the scene `o` selects (generator or NFF file) and apply
+ * the options (sizes, extras, sidedness). Returns 0, or -1 with a message
+ * in err: "FILE:LINE: what was expected" for a bad file, a plain sentence
+ * for a bad option. On failure nothing stays allocated. */
+int scene_load(const scene_options *o, scene *s, char *err, size_t errlen);
+void scene_free(scene *s);
+
+/* The paper's even static distribution: runs of g triangles dealt
+ * round-robin to P nodes (triangle t goes to node (t / g) mod P). Writes
+ * the global indices of node's triangles, in increasing order, to out
+ * (which may be NULL to only count) and returns how many there are. */
+size_t scene_deal(size_t ntris, int procs, int g, int node, uint32_t *out);
+
+#endif

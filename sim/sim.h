@@ -1,0 +1,133 @@
+/* sim.h: a deterministic discrete-event engine with simulated processes.
+ *
+ * Time is an int64 count of picoseconds. Events run in (time, insertion
+ * sequence) order, so a run is a pure function of what was scheduled.
+ * Simulated processes are coroutines: a process charges compute time to its
+ * own clock without yielding (sim_charge) and yields only to interact
+ * (sim_sync, sim_sleep_until, sim_wait). The engine knows nothing of meshes,
+ * messages or pixels.
+ *
+ * Contract for the layers above (the implementation may add, not change):
+ * functions marked [proc] may only be called from inside a process body;
+ * the others from anywhere (event callbacks, setup code, process bodies).
+ */
+#ifndef SIM_H
+#define SIM_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+typedef int64_t sim_time;               /* picoseconds */
+#define SIM_PS   ((sim_time)1)
+#define SIM_NS   ((sim_time)1000)
+#define SIM_US   ((sim_time)1000000)
+#define SIM_MS   ((sim_time)1000000000)
+#define SIM_SEC  ((sim_time)1000000000000)
+#define SIM_NEVER INT64_MAX
+
+typedef struct sim_engine sim_engine;
+typedef struct sim_proc sim_proc;
+
+/* A handle to a scheduled event, for sim_cancel. 0 is never a valid id. */
+typedef uint64_t sim_event_id;
+
+typedef void (*sim_event_fn)(sim_engine *eng, void *arg, uint64_t data);
+typedef void (*sim_proc_fn)(sim_proc *p, void *arg);
+
+/* Why sim_run stopped. */
+typedef enum sim_status {
+    SIM_DONE = 0,      /* every process returned, queue drained          */
+    SIM_DEADLOCK,      /* queue empty, processes still blocked            */
+    SIM_LIVELOCK,      /* only polling for longer than the window         */
+    SIM_TIME_LIMIT,    /* simulated time passed the limit                 */
+    SIM_ABORTED        /* a process called sim_abort                      */
+} sim_status;
+
+typedef struct sim_config {
+    size_t stack_bytes;      /* per process; 0 = default (256 KiB)          */
+    sim_time time_limit;     /* 0 = default (1 hour simulated)              */
+    sim_time livelock_window;/* only-polling span that counts as livelock;
+                                0 = default (10 s simulated)               */
+} sim_config;
+
+/* Observation hooks (all optional): a timeline writer plugs in here
+ * without the engine knowing about it. `state` labels are static strings. */
+typedef struct sim_hooks {
+    void *ud;
+    /* a process enters a labelled state at time t (its local clock) */
+    void (*state)(void *ud, const sim_proc *p, sim_time t, const char *label);
+    /* an instant event at time t */
+    void (*instant)(void *ud, const sim_proc *p, sim_time t, const char *label);
+} sim_hooks;
+
+/* ---- engine --------------------------------------------------------- */
+sim_engine *sim_create(const sim_config *cfg);   /* NULL cfg = defaults */
+void sim_destroy(sim_engine *eng);
+void sim_set_hooks(sim_engine *eng, const sim_hooks *hooks);
+
+sim_time sim_now(const sim_engine *eng);         /* the engine's clock */
+uint64_t sim_events_executed(const sim_engine *eng);
+
+/* Schedule fn(eng, arg, data) at absolute time `at` (>= sim_now). */
+sim_event_id sim_schedule(sim_engine *eng, sim_time at, sim_event_fn fn,
+                          void *arg, uint64_t data);
+/* Cancel a pending event; false when it already ran or was cancelled. */
+bool sim_cancel(sim_engine *eng, sim_event_id id);
+
+/* Create a process that starts at time `start`. The name is copied and is
+ * what every report calls it. */
+sim_proc *sim_spawn(sim_engine *eng, const char *name, sim_proc_fn body,
+                    void *arg, sim_time start);
+
+/* Run until done or stuck. On anything but SIM_DONE, a report naming each
+ * unfinished process and what it waits for is available from sim_report. */
+sim_status sim_run(sim_engine *eng);
+const char *sim_report(const sim_engine *eng);
+const char *sim_status_name(sim_status s);
+
+/* ---- processes ------------------------------------------------------ */
+const char *sim_proc_name(const sim_proc *p);
+int sim_proc_index(const sim_proc *p);           /* order of spawning, 0.. */
+void *sim_proc_arg(const sim_proc *p);
+sim_engine *sim_proc_engine(const sim_proc *p);
+
+/* [proc] The process's local clock: >= sim_now, ahead by charged time. */
+sim_time sim_clock(const sim_proc *p);
+/* [proc] Advance the local clock by dt >= 0 without yielding. */
+void sim_charge(sim_proc *p, sim_time dt);
+/* [proc] Yield until the engine reaches the local clock, so that what the
+ * process does next happens at that simulated time. */
+void sim_sync(sim_proc *p);
+/* [proc] Sleep until absolute time t (no-op if t <= local clock). */
+void sim_sleep_until(sim_proc *p, sim_time t);
+/* [proc] A sync after a poll that found nothing: no progress was made.
+ * A run in which only such polls happen for livelock_window is stopped. */
+void sim_poll_yield(sim_proc *p, sim_time dt, const char *why);
+
+/* [proc] Mark a state change for the hooks (Render, Compose, ...). */
+void sim_mark_state(sim_proc *p, const char *label);
+void sim_mark_instant(sim_proc *p, const char *label);
+
+/* A condition a process can block on: signalled by another process or by
+ * an event callback. Waiters wake in the order they started waiting. */
+typedef struct sim_cond {
+    sim_proc *head, *tail;
+} sim_cond;
+
+void sim_cond_init(sim_cond *c);
+/* [proc] Sync, then block until signalled or until absolute time
+ * `deadline` (SIM_NEVER for none). `why` (copied) is what the deadlock
+ * report says the process waits for. Returns true if signalled, false on
+ * timeout. On wake the local clock is the time of the wake. */
+bool sim_wait(sim_proc *p, sim_cond *c, sim_time deadline, const char *why);
+/* Wake every waiter of c at the engine's current time. */
+void sim_signal_all(sim_engine *eng, sim_cond *c);
+/* Wake the first waiter of c, if any; returns whether one was woken. */
+bool sim_signal_one(sim_engine *eng, sim_cond *c);
+
+/* [proc] Stop the whole run with SIM_ABORTED and a message in the report. */
+void sim_abort(sim_proc *p, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+#endif

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Runs every suite and closes with one line "N passed, N failed".
+#   tests/run-suite.sh UNIT_BIN [ASAN_UNIT_BIN]   all suites
+#   tests/run-suite.sh --cli-only                  command-line tests only
+# Unit tests are Criterion binaries; their synthesis line is parsed. The
+# command-line and golden suites record one line per check in $RESULTS.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/.." && pwd)
+cd "$top" || exit 1
+export RESULTS
+RESULTS=$(mktemp)
+trap 'rm -f "$RESULTS"' EXIT
+passed=0; failed=0
+
+run_unit() {   # label binary
+    local label=$1 bin=$2 out rc line
+    if [ ! -x "$bin" ]; then echo "$label: $bin missing"; failed=$((failed + 1)); return; fi
+    echo "== $label ($bin)"
+    out=$("$bin" --jobs 2 2>&1); rc=$?
+    line=$(printf '%s\n' "$out" | grep 'Synthesis:' | tail -1)
+    printf '%s\n' "$out" | grep -E 'FAIL|CRASH|Assertion|ERROR|runtime error' | head -40
+    echo "$line"
+    local t p
+    t=$(printf '%s' "$line" | sed -n 's/.*Tested: \([0-9]*\).*/\1/p')
+    p=$(printf '%s' "$line" | sed -n 's/.*Passing: \([0-9]*\).*/\1/p')
+    if [ -z "$t" ] || [ -z "$p" ]; then
+        echo "$label: no synthesis line (exit $rc)"; failed=$((failed + 1)); return
+    fi
+    passed=$((passed + p)); failed=$((failed + t - p))
+    if [ "$rc" -ne 0 ] && [ "$t" -eq "$p" ]; then failed=$((failed + 1)); fi
+}
+
+run_scripts() {   # label glob...
+    local label=$1; shift
+    local f
+    for f in "$@"; do
+        [ -f "$f" ] || continue
+        echo "== $label: $f"
+        bash "$f" || echo "FAIL $f exited non-zero" >>"$RESULTS"
+    done
+}
+
+if [ "${1:-}" != "--cli-only" ]; then
+    run_unit "unit" "${1:?unit test binary}"
+    [ -n "${2:-}" ] && run_unit "unit (asan+ubsan, ucontext)" "$2"
+fi
+run_scripts "cli" tests/cli/test_*.sh
+[ -x tests/golden/check.sh ] && run_scripts "golden" tests/golden/check.sh
+
+p=$(grep -c '^ok ' "$RESULTS"); f=$(grep -c '^FAIL ' "$RESULTS")
+grep '^FAIL ' "$RESULTS"
+passed=$((passed + p)); failed=$((failed + f))
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
