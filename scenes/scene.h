@@ -83,4 +83,28 @@ void scene_free(scene *s);
  * (which may be NULL to only count) and returns how many there are. */
 size_t scene_deal(size_t ntris, int procs, int g, int node, uint32_t *out);
 
+/* Sizes, defaults and limits (docs/scenes.md). The generator bounds keep
+ * the triangle list under a few hundred MB; they are checked before
+ * anything is allocated. */
+#define SCENE_TEAPOT_DEFAULT_SIZE 50   /* 159,600 triangles: Table 1      */
+#define SCENE_TEAPOT_MAX_SIZE 256      /* 4,192,256 triangles             */
+#define SCENE_TREE_DEFAULT_SIZE 10     /* 425,776 triangles: Table 1      */
+#define SCENE_TREE_MAX_SIZE 14         /* 6,815,536 triangles             */
+#define SCENE_NFF_MAX_TRIANGLES (1u << 24) /* an NFF file, after tessellation */
+#define SCENE_MAX_RESOLUTION 16384     /* pixels per side                 */
+#define SCENE_DEAL_DEFAULT 1           /* dealing granularity g           */
+
+/* Triangles of the generated objects alone (no checkerboard, no ground):
+ * 64 n^2 - 8 n for the teapot, 208 (2^(s+1) - 1) for the tree. Sizes out
+ * of range give 0. */
+size_t scene_teapot_triangles(int size);
+size_t scene_tree_triangles(int size);
+
+/* Axis-aligned bounds of every triangle vertex; all zero for no triangles. */
+void scene_bounds(const scene *s, float lo[3], float hi[3]);
+
+/* The dealing granularity the options ask for (SCENE_DEAL_DEFAULT when
+ * --deal was not given). */
+int scene_deal_granularity(const scene_options *o);
+
 #endif

@@ -1,0 +1,49 @@
+/* scene_build.h: filling a scene piece by piece (generators, NFF reader).
+ *
+ * A builder owns the growing arrays of a scene under construction. Every
+ * call that allocates reports failure by its return value, and
+ * scene_build_abort() releases everything, so a failed load leaves nothing
+ * allocated.
+ */
+#ifndef SCENE_BUILD_H
+#define SCENE_BUILD_H
+
+#include "scenes/scene.h"
+
+typedef struct scene_builder {
+    scene *s;
+    size_t tri_cap, mat_cap, light_cap;
+    size_t max_tris;   /* refuse to grow past this many triangles */
+} scene_builder;
+
+/* Start filling s (zeroed first). max_tris bounds the triangle list. */
+void scene_build_init(scene_builder *b, scene *s, size_t max_tris);
+
+/* Make room for n more triangles at once. Returns 0, or -1 when memory
+ * runs out or the total would pass max_tris. */
+int scene_build_reserve(scene_builder *b, size_t n);
+
+/* Append one triangle (room grows as needed) and return it for filling,
+ * or NULL as scene_build_reserve fails. Its material is the last one
+ * added. */
+scene_tri *scene_build_tri(scene_builder *b);
+
+/* Append a material; returns its index or -1 when memory runs out. */
+long scene_build_material(scene_builder *b, const scene_material *m);
+
+/* Append a light; returns 0 or -1 when memory runs out. */
+int scene_build_light(scene_builder *b, const float pos[3],
+                      const float color[3]);
+
+/* Append a flat convex polygon as a triangle fan (v0, vi, vi+1), every
+ * vertex carrying the polygon's normal (Newell's method; +Z when the
+ * polygon has no area). Returns 0 or -1 as scene_build_reserve. */
+int scene_build_polygon(scene_builder *b, const double (*v)[3], size_t n);
+
+/* Release everything built so far and zero the scene. */
+void scene_build_abort(scene_builder *b);
+
+/* Copy src into a fixed-size name buffer, truncating. */
+void scene_set_name(scene *s, const char *src);
+
+#endif
