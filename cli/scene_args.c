@@ -1,0 +1,82 @@
+/* scene_args.c: the scene options every scene-taking command shares. */
+#include <errno.h>
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+const char cli_scene_usage[] =
+    "--size N  --board  --ground on|off  --two-sided  --deal G";
+
+/* Parse a whole number >= 1 from s; -1 when it is not one. */
+static long positive(const char *s) {
+    if (!s || !*s) return -1;
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (*end || errno == ERANGE || v < 1 || v > INT_MAX) return -1;
+    return v;
+}
+
+/* Match argv[*i] against option `name`, in the forms "NAME VALUE" and
+ * "NAME=VALUE" when takes_value. Sets *value (NULL when missing).
+ * Returns whether the option matched. */
+static bool match(const char *arg, const char *name, bool takes_value,
+                  int argc, char **argv, int *i, const char **value, int *used) {
+    size_t n = strlen(name);
+    if (strncmp(arg, name, n)) return false;
+    if (arg[n] == '\0') {
+        *used = 1;
+        if (takes_value) {
+            *value = *i + 1 < argc ? argv[*i + 1] : NULL;
+            if (*value) *used = 2;
+        }
+        return true;
+    }
+    if (takes_value && arg[n] == '=') {
+        *value = arg + n + 1;
+        *used = 1;
+        return true;
+    }
+    return false;
+}
+
+/* Recognize one scene option at argv[*i] (see cli.h). */
+int cli_scene_option(scene_options *o, int argc, char **argv, int *i) {
+    const char *arg = argv[*i], *value = NULL;
+    int used = 0;
+    if (match(arg, "--board", false, argc, argv, i, &value, &used)) {
+        o->board = true;
+    } else if (match(arg, "--two-sided", false, argc, argv, i, &value, &used)) {
+        o->two_sided = true;
+    } else if (match(arg, "--size", true, argc, argv, i, &value, &used)) {
+        long v = positive(value);
+        if (v < 0) {
+            cli_error("--size: expected a whole number of 1 or more, found '%s'",
+                      value ? value : "(nothing)");
+            return -1;
+        }
+        o->size = (int)v;
+    } else if (match(arg, "--deal", true, argc, argv, i, &value, &used)) {
+        long v = positive(value);
+        if (v < 0) {
+            cli_error("--deal: expected a granularity of 1 or more triangles, found '%s'",
+                      value ? value : "(nothing)");
+            return -1;
+        }
+        o->deal = (int)v;
+    } else if (match(arg, "--ground", true, argc, argv, i, &value, &used)) {
+        if (value && !strcmp(value, "on")) o->ground = 1;
+        else if (value && !strcmp(value, "off")) o->ground = 0;
+        else {
+            cli_error("--ground: expected 'on' or 'off', found '%s'",
+                      value ? value : "(nothing)");
+            return -1;
+        }
+    } else {
+        return 0;
+    }
+    *i += used;
+    return 1;
+}

@@ -1,0 +1,315 @@
+/* test_scenes.c: the teapot and tree generators against SPD.
+ *
+ * The fixtures are real SPD output (teapot -s 6, tree -s 3 -t); the
+ * generators must give the same triangles, in the same order and vertex
+ * order, within 1e-4 on every position and normal component.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <string.h>
+
+#include "scenes/nff.h"
+#include "scenes/scene.h"
+
+#define TOL 1e-4
+
+/* Load a generated scene or fail the test. */
+static void load(scene *s, const char *src, int size, bool board, int ground) {
+    scene_options o = {.source = src, .size = size, .board = board, .ground = ground};
+    char err[256] = "";
+    cr_assert_eq(scene_load(&o, s, err, sizeof err), 0, "%s", err);
+}
+
+/* Read a fixture with the NFF reader or fail the test. */
+static void load_fixture(scene *s, const char *name) {
+    char path[256], err[256] = "";
+    snprintf(path, sizeof path, "tests/fixtures/%s", name);
+    cr_assert_eq(scene_nff_read_file(path, false, s, err, sizeof err), 0, "%s", err);
+}
+
+/* Assert triangles a[0..n) and b[0..n) agree within TOL, naming the first
+ * that does not. */
+static void same_tris(const scene_tri *a, const scene_tri *b, size_t n, const char *what) {
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++)
+            for (int d = 0; d < 3; d++) {
+                cr_assert(fabsf(a[i].p[k][d] - b[i].p[k][d]) <= TOL,
+                          "%s: triangle %zu vertex %d position[%d]: %g vs %g", what, i, k, d,
+                          a[i].p[k][d], b[i].p[k][d]);
+                cr_assert(fabsf(a[i].n[k][d] - b[i].n[k][d]) <= TOL,
+                          "%s: triangle %zu vertex %d normal[%d]: %g vs %g", what, i, k, d,
+                          a[i].n[k][d], b[i].n[k][d]);
+            }
+}
+
+/* Assert materials, view, lights and background agree. */
+static void same_setting(const scene *a, const scene *b) {
+    cr_assert_eq(a->nmats, b->nmats);
+    for (size_t i = 0; i < a->nmats; i++) {
+        const scene_material *x = &a->mats[i], *y = &b->mats[i];
+        for (int d = 0; d < 3; d++) cr_assert_float_eq(x->color[d], y->color[d], 1e-6);
+        cr_assert_float_eq(x->kd, y->kd, 1e-6);
+        cr_assert_float_eq(x->ks, y->ks, 1e-6);
+        cr_assert_float_eq(x->shine, y->shine, 1e-3);
+        cr_assert_float_eq(x->transmittance, y->transmittance, 1e-6);
+    }
+    for (size_t i = 0; i < a->ntris; i++) cr_assert_eq(a->tris[i].material, b->tris[i].material);
+    cr_assert_eq(a->nlights, b->nlights);
+    for (size_t i = 0; i < a->nlights; i++)
+        for (int d = 0; d < 3; d++) {
+            cr_assert_float_eq(a->lights[i].pos[d], b->lights[i].pos[d], 1e-5);
+            cr_assert_float_eq(a->lights[i].color[d], b->lights[i].color[d], 1e-6);
+        }
+    for (int d = 0; d < 3; d++) {
+        cr_assert_float_eq(a->background[d], b->background[d], 1e-6);
+        cr_assert_float_eq(a->view.from[d], b->view.from[d], 1e-6);
+        cr_assert_float_eq(a->view.at[d], b->view.at[d], 1e-6);
+        cr_assert_float_eq(a->view.up[d], b->view.up[d], 1e-6);
+    }
+    cr_assert_float_eq(a->view.angle_deg, b->view.angle_deg, 1e-6);
+    cr_assert_float_eq(a->view.hither, b->view.hither, 1e-6);
+    cr_assert_eq(a->view.width, b->view.width);
+    cr_assert_eq(a->view.height, b->view.height);
+}
+
+Test(scenes, teapot_counts) {
+    static const struct { int n; size_t tris; } cases[] = {
+        {1, 56}, {2, 240}, {3, 552}, {6, 2256}, {12, 9120}, {50, 159600}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        scene s;
+        load(&s, "teapot", cases[c].n, false, -1);
+        cr_assert_eq(s.ntris, cases[c].tris, "size %d: %zu triangles", cases[c].n, s.ntris);
+        cr_assert_eq(s.nobject_tris, cases[c].tris);
+        cr_assert_eq(scene_teapot_triangles(cases[c].n), cases[c].tris);
+        scene_free(&s);
+        load(&s, "teapot", cases[c].n, true, -1);
+        size_t board = 2 * (size_t)cases[c].n * cases[c].n;
+        cr_assert_eq(s.ntris, cases[c].tris + board);
+        cr_assert_eq(s.nobject_tris, cases[c].tris);
+        scene_free(&s);
+    }
+}
+
+Test(scenes, teapot_default_is_the_papers) {
+    scene s;
+    load(&s, "teapot", 0, false, -1);
+    cr_assert_eq(s.ntris, 159600);
+    cr_assert_eq(s.ntris * SCENE_TRIANGLE_BYTES, 7660800);
+    cr_assert_str_eq(s.name, "teapot");
+    cr_assert_eq(s.nlights, 2);
+    cr_assert_eq(s.view.width, 512);
+    cr_assert_eq(s.view.height, 512);
+    float lo[3], hi[3];
+    scene_bounds(&s, lo, hi);
+    cr_assert_float_eq(lo[0], -3.0, 1e-4);
+    cr_assert_float_eq(lo[1], -2.0, 1e-4);
+    cr_assert_float_eq(hi[1], 2.0, 1e-4);
+    cr_assert_float_eq(lo[2], 0.0, 1e-4);
+    cr_assert_float_eq(hi[2], 3.15, 1e-4);
+    cr_assert(hi[0] > 3.4 && hi[0] <= 3.525);
+    scene_free(&s);
+}
+
+Test(scenes, tree_counts) {
+    for (int size = 1; size <= 11; size++) {
+        scene s;
+        load(&s, "tree", size, false, -1);
+        size_t want = 208 * (((size_t)2 << size) - 1);
+        cr_assert_eq(s.ntris, want, "size %d: %zu triangles", size, s.ntris);
+        cr_assert_eq(s.nobject_tris, want);
+        cr_assert_eq(scene_tree_triangles(size), want);
+        if (size == 10) cr_assert_eq(s.ntris, 425776);
+        if (size == 11) cr_assert_eq(s.ntris, 851760);
+        scene_free(&s);
+    }
+    scene s;
+    load(&s, "tree", 0, false, -1);   /* default: the paper's size 10, no ground */
+    cr_assert_eq(s.ntris, 425776);
+    cr_assert_eq(s.nmats, 1);
+    scene_free(&s);
+    load(&s, "tree", 4, false, 1);
+    cr_assert_eq(s.ntris, 208 * 31 + 2);
+    cr_assert_eq(s.nobject_tris, 208 * 31);
+    scene_free(&s);
+}
+
+Test(scenes, teapot_matches_spd_fixture) {
+    scene spd, gen, bare;
+    load_fixture(&spd, "teapot-s6.nff");
+    cr_assert_eq(spd.ntris, 72 + 2256);
+    load(&gen, "teapot", 6, true, -1);
+    cr_assert_eq(gen.ntris, spd.ntris);
+    same_tris(gen.tris, spd.tris, gen.ntris, "teapot -s 6 with board");
+    same_setting(&gen, &spd);
+    /* Without the board the object is the same triangles, from index 0. */
+    load(&bare, "teapot", 6, false, -1);
+    cr_assert_eq(bare.ntris, 2256);
+    same_tris(bare.tris, spd.tris + 72, bare.ntris, "teapot -s 6");
+    scene_free(&spd);
+    scene_free(&gen);
+    scene_free(&bare);
+}
+
+Test(scenes, tree_matches_spd_fixture) {
+    scene spd, gen, bare;
+    load_fixture(&spd, "tree-s3.nff");
+    cr_assert_eq(spd.ntris, 2 + 3120);
+    load(&gen, "tree", 3, false, 1);
+    cr_assert_eq(gen.ntris, spd.ntris);
+    same_tris(gen.tris, spd.tris, gen.ntris, "tree -s 3 -t with ground");
+    same_setting(&gen, &spd);
+    load(&bare, "tree", 3, false, 0);
+    cr_assert_eq(bare.ntris, 3120);
+    same_tris(bare.tris, spd.tris + 2, bare.ntris, "tree -s 3 -t");
+    scene_free(&spd);
+    scene_free(&gen);
+    scene_free(&bare);
+}
+
+/* Centre and radius of a cone's ring: the mean of its 8 points (vertex
+ * `which` of the even triangles: 0 = base ring, 1 = apex ring). */
+static void ring(const scene_tri *cone, int which, double c[3], double *r) {
+    for (int d = 0; d < 3; d++) c[d] = 0;
+    for (int k = 0; k < 8; k++)
+        for (int d = 0; d < 3; d++) c[d] += cone[2 * k].p[which][d] / 8.0;
+    double r2 = 0;
+    for (int d = 0; d < 3; d++) r2 += (cone[0].p[which][d] - c[d]) * (cone[0].p[which][d] - c[d]);
+    *r = sqrt(r2);
+}
+
+Test(scenes, tree_check_values_at_size_2) {
+    scene s;
+    load(&s, "tree", 2, false, 0);
+    cr_assert_eq(s.ntris, 7 * 208);
+    double c[3], r;
+    /* Preorder: trunk (branch 0), its child 0 (branch 1), child 1 (branch 4). */
+    ring(&s.tris[0], 0, c, &r);
+    cr_assert(fabs(c[0]) < 1e-5 && fabs(c[1]) < 1e-5 && fabs(c[2]) < 1e-5);
+    cr_assert_float_eq(r, 0.15, 1e-5);
+    ring(&s.tris[0], 1, c, &r);
+    cr_assert(fabs(c[0]) < 1e-5 && fabs(c[1]) < 1e-5 && fabs(c[2] - 1) < 1e-5);
+    cr_assert_float_eq(r, 0.1005, 1e-5);
+    static const double ends[2][3] = {{0.417812, 0, 1.49793}, {-0.226621, 0.190158, 1.63442}};
+    static const size_t branch[2] = {1, 4};
+    for (int i = 0; i < 2; i++) {
+        const scene_tri *cone = &s.tris[branch[i] * 208];
+        ring(cone, 0, c, &r);
+        cr_assert(fabs(c[0]) < 1e-5 && fabs(c[1]) < 1e-5 && fabs(c[2] - 1) < 1e-5);
+        cr_assert_float_eq(r, 0.1005, 1e-5);
+        ring(cone, 1, c, &r);
+        for (int d = 0; d < 3; d++)
+            cr_assert_float_eq(c[d], ends[i][d], 1e-5, "child %d end[%d] = %g", i, d, c[d]);
+        cr_assert_float_eq(r, 0.067335, 1e-6);
+        /* The sphere sits on the apex with the apex radius. */
+        const scene_tri *sph = cone + 16;
+        for (int t = 0; t < 192; t++)
+            for (int k = 0; k < 3; k++) {
+                double q = 0;
+                for (int d = 0; d < 3; d++) q += pow(sph[t].p[k][d] - ends[i][d], 2);
+                cr_assert_float_eq(sqrt(q), 0.067335, 1e-5);
+            }
+    }
+    scene_free(&s);
+}
+
+/* Sign of (geometric normal . mean vertex normal) of a triangle. */
+static int winding(const scene_tri *t) {
+    double e1[3], e2[3], g[3], dot = 0;
+    for (int d = 0; d < 3; d++) {
+        e1[d] = t->p[1][d] - t->p[0][d];
+        e2[d] = t->p[2][d] - t->p[0][d];
+    }
+    g[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    g[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    g[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    for (int d = 0; d < 3; d++) dot += g[d] * (t->n[0][d] + t->n[1][d] + t->n[2][d]);
+    return dot > 0 ? 1 : dot < 0 ? -1 : 0;
+}
+
+Test(scenes, tree_winding_as_spd) {
+    scene s;
+    load(&s, "tree", 3, false, 0);
+    for (size_t i = 0; i < s.ntris; i++) {
+        bool cone = i % 208 < 16;
+        cr_assert_eq(winding(&s.tris[i]), cone ? -1 : 1,
+                     "triangle %zu: cones are clockwise from their normals, spheres counter-clockwise", i);
+    }
+    scene_free(&s);
+}
+
+Test(scenes, teapot_normals_and_axis_rule) {
+    scene s;
+    load(&s, "teapot", 8, false, -1);
+    for (size_t i = 0; i < s.ntris; i++) {
+        int on_axis = 0;
+        for (int k = 0; k < 3; k++) {
+            const float *p = s.tris[i].p[k], *n = s.tris[i].n[k];
+            double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            cr_assert_float_eq(len, 1.0, 1e-5, "triangle %zu vertex %d normal length %g", i, k, len);
+            if (fabsf(p[0]) < 1e-4f && fabsf(p[1]) < 1e-4f) {
+                on_axis++;
+                cr_assert(n[0] == 0 && n[1] == 0 && n[2] == (p[2] > 1.5f ? 1.0f : -1.0f));
+            }
+        }
+        cr_assert(on_axis <= 1, "triangle %zu has %d vertices on the axis", i, on_axis);
+    }
+    scene_free(&s);
+}
+
+Test(scenes, sidedness) {
+    scene s;
+    load(&s, "teapot", 4, true, -1);
+    cr_assert_eq(s.nmats, 3);
+    cr_assert(!s.mats[0].two_sided && !s.mats[1].two_sided, "the board is one-sided");
+    cr_assert(s.mats[2].two_sided, "the teapot is two-sided");
+    scene_free(&s);
+    load(&s, "tree", 2, false, 1);
+    for (size_t i = 0; i < s.nmats; i++) cr_assert(!s.mats[i].two_sided);
+    scene_free(&s);
+    scene_options o = {.source = "tree", .size = 2, .ground = 1, .two_sided = true};
+    char err[256];
+    cr_assert_eq(scene_load(&o, &s, err, sizeof err), 0);
+    for (size_t i = 0; i < s.nmats; i++) cr_assert(s.mats[i].two_sided);
+    scene_free(&s);
+}
+
+/* scene_load with o must fail, leave s zeroed, and say `want`. */
+static void load_fails(const scene_options *o, const char *want) {
+    scene s;
+    memset(&s, 0xab, sizeof s);
+    char err[256] = "";
+    cr_assert_eq(scene_load(o, &s, err, sizeof err), -1, "%s loaded", o->source);
+    cr_assert_null(s.tris);
+    cr_assert_null(s.mats);
+    cr_assert_null(s.lights);
+    cr_assert_eq(s.ntris, 0);
+    cr_assert(strstr(err, want), "message '%s' lacks '%s'", err, want);
+}
+
+Test(scenes, bad_sizes_and_options) {
+    load_fails(&(scene_options){.source = "teapot", .size = -1, .ground = -1}, "teapot size -1 is out of range: expected 1..256");
+    load_fails(&(scene_options){.source = "teapot", .size = SCENE_TEAPOT_MAX_SIZE + 1, .ground = -1}, "out of range");
+    load_fails(&(scene_options){.source = "teapot", .size = 1000000, .ground = -1}, "teapot size 1000000");
+    load_fails(&(scene_options){.source = "tree", .size = 30, .ground = -1}, "tree size 30 is out of range: expected 1..14");
+    load_fails(&(scene_options){.source = "tree", .size = -2, .ground = -1}, "tree size -2");
+    load_fails(&(scene_options){.source = "tree", .board = true, .ground = -1}, "--board");
+    load_fails(&(scene_options){.source = "teapot", .ground = 1}, "--ground");
+    load_fails(&(scene_options){.source = "tests/fixtures/tree-s3.nff", .size = 3, .ground = -1}, "--size");
+    load_fails(&(scene_options){.source = "no/such/file.nff", .ground = -1}, "no/such/file.nff: cannot open");
+    load_fails(&(scene_options){.source = NULL, .ground = -1}, "no scene");
+}
+
+Test(scenes, generators_are_deterministic) {
+    scene a, b;
+    load(&a, "tree", 5, false, 1);
+    load(&b, "tree", 5, false, 1);
+    cr_assert_eq(a.ntris, b.ntris);
+    cr_assert(memcmp(a.tris, b.tris, a.ntris * sizeof *a.tris) == 0);
+    scene_free(&a);
+    scene_free(&b);
+    load(&a, "teapot", 10, true, -1);
+    load(&b, "teapot", 10, true, -1);
+    cr_assert(memcmp(a.tris, b.tris, a.ntris * sizeof *a.tris) == 0);
+    scene_free(&a);
+    scene_free(&b);
+}
