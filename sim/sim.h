@@ -59,6 +59,10 @@ typedef struct sim_hooks {
     void (*state)(void *ud, const sim_proc *p, sim_time t, const char *label);
     /* an instant event at time t */
     void (*instant)(void *ud, const sim_proc *p, sim_time t, const char *label);
+    /* (added) a process starts waiting in sim_wait at time t, for `why` */
+    void (*block)(void *ud, const sim_proc *p, sim_time t, const char *why);
+    /* (added) a process resumes from sim_wait at time t */
+    void (*unblock)(void *ud, const sim_proc *p, sim_time t, bool signalled);
 } sim_hooks;
 
 /* ---- engine --------------------------------------------------------- */
@@ -129,5 +133,25 @@ bool sim_signal_one(sim_engine *eng, sim_cond *c);
 /* [proc] Stop the whole run with SIM_ABORTED and a message in the report. */
 void sim_abort(sim_proc *p, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
+
+/* ---- additions (beyond the first contract) --------------------------- */
+/* Stop the run with SIM_ABORTED from anywhere (an event callback, setup
+ * code): sim_run returns once the current event or process step is over. */
+void sim_stop(sim_engine *eng, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+/* The process running now, or NULL in event callbacks and setup code. */
+sim_proc *sim_current(const sim_engine *eng);
+/* Number of processes spawned so far, and the one with a given index. */
+int sim_proc_count(const sim_engine *eng);
+sim_proc *sim_proc_at(const sim_engine *eng, int index);
+/* Whether the process's body has returned. */
+bool sim_proc_finished(const sim_proc *p);
+/* Whether anyone waits on c. */
+bool sim_cond_has_waiters(const sim_cond *c);
+/* Events in a row at one instant after which a run counts as a zero-time
+ * livelock (SIM_LIVELOCK); default 50 million. 0 restores the default. */
+void sim_set_instant_event_limit(sim_engine *eng, uint64_t n);
+/* The context-switch back end: "x86_64", "aarch64" or "ucontext". */
+const char *sim_backend_name(void);
 
 #endif

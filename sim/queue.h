@@ -1,0 +1,80 @@
+/* queue.h: the pending-event set, a d-ary min-heap with lazy cancellation.
+ *
+ * Order: (time, insertion sequence), so events at equal times run in the
+ * order they were scheduled. The heap holds small keys (time, seq, slot);
+ * the payload (fn, arg, data) lives in a slot table, which is also what
+ * cancellation marks: a cancelled event stays in the heap until it reaches
+ * the top (or until dead entries outnumber live ones, when the heap is
+ * rebuilt without them), so cancel is O(1).
+ *
+ * Complexity with n entries in the heap: schedule O(log n), pop O(log n)
+ * (amortized over skipped dead entries), cancel O(1), top O(1) amortized.
+ * The arity (SIM_QUEUE_ARITY, 2 or 4) was chosen by measurement
+ * (docs/engine.md).
+ */
+#ifndef SIM_QUEUE_H
+#define SIM_QUEUE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "sim/sim.h"
+
+#ifndef SIM_QUEUE_ARITY
+#define SIM_QUEUE_ARITY 4
+#endif
+
+typedef struct sim_qkey {
+    sim_time t;
+    uint64_t seq;
+    uint32_t slot;
+    uint32_t pad_;
+} sim_qkey;
+
+typedef struct sim_qslot {
+    sim_event_fn fn;     /* NULL: cancelled (or free) */
+    void *arg;
+    uint64_t data;
+    uint32_t gen;        /* bumped whenever the slot is freed */
+    uint32_t next_free;
+} sim_qslot;
+
+typedef struct sim_queue {
+    sim_qkey *heap;
+    uint32_t n, cap;     /* entries in the heap, live or dead */
+    uint32_t dead;       /* cancelled entries still in the heap */
+    sim_qslot *slots;
+    uint32_t nslots, slot_cap, free_head;
+    uint64_t seq;        /* next insertion sequence number */
+} sim_queue;
+
+/* Initialize an empty queue. Cannot fail (allocates lazily). */
+void sim_queue_init(sim_queue *q);
+/* Free everything; the queue is empty and reusable afterwards. */
+void sim_queue_free(sim_queue *q);
+
+/* Insert an event; returns its id (never 0). Exits with a message when
+ * memory runs out. */
+sim_event_id sim_queue_push(sim_queue *q, sim_time t, sim_event_fn fn,
+                            void *arg, uint64_t data);
+
+/* Cancel a pending event: false if it already ran, was cancelled, or the
+ * id is not one of this queue's. */
+bool sim_queue_cancel(sim_queue *q, sim_event_id id);
+
+/* The earliest live event's key, or NULL when none is pending. Drops dead
+ * entries from the top as a side effect. */
+const sim_qkey *sim_queue_top(sim_queue *q);
+
+/* Remove the earliest live event (sim_queue_top must have returned it)
+ * and hand out its payload. */
+void sim_queue_pop(sim_queue *q, sim_event_fn *fn, void **arg,
+                   uint64_t *data);
+
+/* Number of live (not cancelled) pending events. */
+static inline uint32_t sim_queue_live(const sim_queue *q)
+{
+    return q->n - q->dead;
+}
+
+#endif

@@ -1,0 +1,81 @@
+/* sim_int.h: the engine's internal state, shared by engine.c (the event
+ * loop, scheduling, reports) and proc.c (processes and conditions). Not for
+ * the layers above: they see only sim.h. */
+#ifndef SIM_INT_H
+#define SIM_INT_H
+
+#include "sim/ctx.h"
+#include "sim/queue.h"
+#include "sim/sim.h"
+#include "sim/stack.h"
+
+#define SIM_WHY_BYTES 96
+
+/* Where a process is; the report describes each state. */
+typedef enum sim_pstate {
+    SIM_P_NEW,        /* spawned, its start event pending */
+    SIM_P_RUNNING,    /* on the CPU (at most one) */
+    SIM_P_SLEEPING,   /* sync / sleep: a wake event is pending */
+    SIM_P_POLLING,    /* sim_poll_yield: a poll wake event is pending */
+    SIM_P_WAITING,    /* in sim_wait, linked into a condition */
+    SIM_P_WAKING,     /* signalled, its wake event pending */
+    SIM_P_ABORTED,    /* called sim_abort; never resumes */
+    SIM_P_DONE        /* body returned */
+} sim_pstate;
+
+struct sim_proc {
+    sim_engine *eng;
+    char *name;
+    int index;
+    sim_pstate state;
+    bool signalled;         /* how the last sim_wait ended */
+    sim_proc_fn body;
+    void *arg;
+    sim_time clock;         /* local clock, >= eng->now while running */
+    sim_cond *cond;         /* the condition waited on (SIM_P_WAITING) */
+    sim_proc *wprev, *wnext;
+    sim_event_id timeout;   /* pending timeout of the current wait, or 0 */
+    sim_ctx ctx;
+    sim_stack stack;
+    char why[SIM_WHY_BYTES];
+};
+
+struct sim_engine {
+    sim_time now;
+    sim_queue q;
+    uint64_t executed;
+    sim_config cfg;
+    sim_hooks hooks;
+    sim_proc **procs;
+    int nprocs, procs_cap;
+    int finished;
+    sim_proc *current;
+    sim_ctx main_ctx;
+    bool stopping;          /* sim_abort / sim_stop was called */
+    bool in_run;
+    char *stop_msg;
+    char *report;
+    sim_time last_progress; /* time of the last event that was not a poll */
+    sim_time same_time_at;  /* for the zero-time loop rule */
+    uint64_t same_time_events;
+    uint64_t instant_limit;
+    sim_stack *pool;        /* stacks of finished processes, for reuse */
+    int npool, pool_cap;
+};
+
+/* Event callbacks that resume processes (proc.c); the loop recognizes
+ * sim_ev_poll to detect livelock. */
+void sim_ev_start(sim_engine *eng, void *arg, uint64_t data);
+void sim_ev_wake(sim_engine *eng, void *arg, uint64_t data);
+void sim_ev_poll(sim_engine *eng, void *arg, uint64_t data);
+
+/* Print "deltasim: internal error: ..." and exit 1: a caller broke the
+ * contract (time going backwards, a [proc] call outside its process). */
+_Noreturn void sim_fatal(const char *fmt, ...)
+    __attribute__((format(printf, 1, 2)));
+
+/* Format into a fresh heap string (exits on out of memory). */
+char *sim_strdup_printf(const char *fmt, ...)
+    __attribute__((format(printf, 1, 2)));
+
+#endif

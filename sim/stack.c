@@ -1,0 +1,185 @@
+/* stack.c: mmap'ed process stacks with guard regions, and the SIGSEGV
+ * handler that turns a guard fault into a message naming the process. */
+#include "sim/stack.h"
+
+#include "sim/ctx_select.h"
+
+#include <errno.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdint.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#if SIM_CTX_ASAN
+#include <sanitizer/asan_interface.h>
+#endif
+
+/* A guard of several pages, so that a function with a frame larger than a
+ * page that skips over a single guard page is still caught. Costs only
+ * address space. */
+#define GUARD_PAGES 16
+#define ALTSTACK_BYTES (64 * 1024)
+
+_Thread_local const sim_stack *sim_stack_running;
+
+static size_t page_size(void)
+{
+    static size_t ps;
+    if (!ps) {
+        long v = sysconf(_SC_PAGESIZE);
+        ps = v > 0 ? (size_t)v : 4096;
+    }
+    return ps;
+}
+
+/* Map the stack and protect its guard. Returns false on failure. */
+bool sim_stack_alloc(sim_stack *s, size_t size)
+{
+    size_t ps = page_size();
+    size_t usable = (size + ps - 1) / ps * ps;
+    size_t guard = GUARD_PAGES * ps;
+    memset(s, 0, sizeof *s);
+    void *m = mmap(NULL, usable + guard, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (m == MAP_FAILED)
+        return false;
+    if (mprotect(m, guard, PROT_NONE) != 0) {
+        int e = errno;
+        munmap(m, usable + guard);
+        errno = e;
+        return false;
+    }
+    s->map = m;
+    s->map_size = usable + guard;
+    s->lo = (char *)m + guard;
+    s->size = usable;
+    s->asked = size;
+    return true;
+}
+
+/* Make a stack that served a finished process ready for the next one:
+ * under ASan, forget the poisoned frames the old coroutine left behind. */
+void sim_stack_reset(sim_stack *s)
+{
+#if SIM_CTX_ASAN
+    __asan_unpoison_memory_region(s->lo, s->size);
+#else
+    (void)s;
+#endif
+}
+
+/* Unmap the stack. Under ASan the shadow of the usable part is cleared
+ * first: a coroutine that never returned leaves poisoned frames behind,
+ * which would otherwise haunt whatever is mapped there next. */
+void sim_stack_free(sim_stack *s)
+{
+    if (!s->map)
+        return;
+#if SIM_CTX_ASAN
+    __asan_unpoison_memory_region(s->lo, s->size);
+#endif
+    munmap(s->map, s->map_size);
+    memset(s, 0, sizeof *s);
+}
+
+#if !SIM_CTX_ASAN
+static struct sigaction previous_action;
+
+/* Async-signal-safe output helpers. */
+static void put(const char *s)
+{
+    size_t n = strlen(s);
+    while (n > 0) {
+        ssize_t w = write(2, s, n);
+        if (w <= 0)
+            return;
+        s += w;
+        n -= (size_t)w;
+    }
+}
+
+static void put_uint(uint64_t v)
+{
+    char buf[24];
+    int i = (int)sizeof buf - 1;
+    buf[i] = 0;
+    do {
+        buf[--i] = (char)('0' + v % 10);
+        v /= 10;
+    } while (v && i > 0);
+    put(buf + i);
+}
+
+/* SIGSEGV: if the faulting address is in the running stack's guard, say
+ * which process overflowed and exit 1; otherwise hand the signal to
+ * whoever had it before (by default: die with SIGSEGV as usual). */
+static void on_segv(int sig, siginfo_t *si, void *uc)
+{
+    const sim_stack *s = sim_stack_running;
+    uintptr_t a = (uintptr_t)si->si_addr;
+    if (s && s->map && a >= (uintptr_t)s->map && a < (uintptr_t)s->lo) {
+        size_t kib = s->asked / 1024;
+        put("deltasim: simulated process '");
+        put(s->owner ? s->owner : "?");
+        put("' overflowed its ");
+        if (kib * 1024 == s->asked && kib > 0) {
+            put_uint(kib);
+            put(" KiB stack\n");
+        } else {
+            put_uint(s->asked);
+            put(" byte stack\n");
+        }
+        _exit(1);
+    }
+    if (previous_action.sa_flags & SA_SIGINFO) {
+        if (previous_action.sa_sigaction) {
+            previous_action.sa_sigaction(sig, si, uc);
+            return;
+        }
+    } else if (previous_action.sa_handler != SIG_DFL &&
+               previous_action.sa_handler != SIG_IGN) {
+        previous_action.sa_handler(sig);
+        return;
+    }
+    /* Default action: restore it and return; the fault repeats and kills. */
+    signal(SIGSEGV, SIG_DFL);
+}
+#endif
+
+#if !SIM_CTX_ASAN
+static void install_action(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_sigaction = on_segv;
+    sa.sa_flags = SA_SIGINFO | SA_ONSTACK;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGSEGV, &sa, &previous_action);
+}
+#endif
+
+/* Install the alternate stack (per thread) and the handler (per process). */
+void sim_stack_install_handler(void)
+{
+#if !SIM_CTX_ASAN
+    static _Thread_local bool thread_done;
+    static pthread_once_t once = PTHREAD_ONCE_INIT;
+    if (!thread_done) {
+        stack_t cur;
+        if (sigaltstack(NULL, &cur) == 0 && (cur.ss_flags & SS_DISABLE)) {
+            void *m = mmap(NULL, ALTSTACK_BYTES, PROT_READ | PROT_WRITE,
+                           MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+            if (m != MAP_FAILED) {
+                stack_t ss = { .ss_sp = m, .ss_size = ALTSTACK_BYTES,
+                               .ss_flags = 0 };
+                if (sigaltstack(&ss, NULL) != 0)
+                    munmap(m, ALTSTACK_BYTES);
+            }
+        }
+        thread_done = true;
+    }
+    pthread_once(&once, install_action);
+#endif
+}
