@@ -258,8 +258,8 @@ static int read_polygon(reader *r, bool normals) {
                     key, r->tok[1]);
     size_t left = r->nlines - r->line;
     if ((unsigned long)n > left)
-        return fail(r, r->line, "expected %ld vertex lines after '%s %ld', but only %zu lines follow",
-                    n, key, n, left);
+        return fail(r, r->line, "expected %ld vertex lines after '%s %ld', but only %zu line%s follow%s",
+                    n, key, n, left, left == 1 ? "" : "s", left == 1 ? "s" : "");
     size_t count = (size_t)n;
     if (begin_object(r, count - 2)) return -1;
     if (count > r->poly_cap) {

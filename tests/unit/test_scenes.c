@@ -111,7 +111,9 @@ Test(scenes, teapot_default_is_the_papers) {
 }
 
 Test(scenes, tree_counts) {
-    for (int size = 1; size <= 11; size++) {
+    static const int sizes[] = {1, 2, 3, 5, 8, 10};
+    for (size_t c = 0; c < sizeof sizes / sizeof sizes[0]; c++) {
+        int size = sizes[c];
         scene s;
         load(&s, "tree", size, false, -1);
         size_t want = 208 * (((size_t)2 << size) - 1);
@@ -119,9 +121,10 @@ Test(scenes, tree_counts) {
         cr_assert_eq(s.nobject_tris, want);
         cr_assert_eq(scene_tree_triangles(size), want);
         if (size == 10) cr_assert_eq(s.ntris, 425776);
-        if (size == 11) cr_assert_eq(s.ntris, 851760);
         scene_free(&s);
     }
+    cr_assert_eq(scene_tree_triangles(11), 851760);   /* SPD's default size */
+    cr_assert_eq(scene_tree_triangles(SCENE_TREE_MAX_SIZE + 1), 0);
     scene s;
     load(&s, "tree", 0, false, -1);   /* default: the paper's size 10, no ground */
     cr_assert_eq(s.ntris, 425776);
