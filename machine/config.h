@@ -1,0 +1,123 @@
+/* config.h: a machine description (delta.ini, paragon.ini, ...) in memory.
+ *
+ * Every machine number the simulator uses lives in a machine file, never in
+ * code: the mesh, the default partition shapes, the network (router delay,
+ * channel, injection and ejection bandwidth, packet and header sizes), the
+ * NX software overheads, the CPU clock, the node memory, the bytes of a
+ * pixel record on the wire and the node compute costs.
+ *
+ * CPU costs are kept in thousandths of a cycle (machine_mcycles), so that a
+ * fitted cost such as 2.5 cycles per pixel is exact and every conversion to
+ * simulated time is integer arithmetic (machine_mcycles_to_ps).
+ */
+#ifndef MACHINE_CONFIG_H
+#define MACHINE_CONFIG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sim/sim.h"
+
+/* A CPU cost in thousandths of a cycle: "2.5" in the file is 2500. */
+typedef uint64_t machine_mcycles;
+#define MACHINE_MCYCLES_PER_CYCLE 1000u
+
+#define MACHINE_MAX_SHAPES 64     /* [partitions] entries                  */
+#define MACHINE_NAME_MAX   96
+
+/* A partition shape: `rows` rows of `cols` nodes. */
+typedef struct machine_shape {
+    int procs, rows, cols;
+} machine_shape;
+
+typedef struct machine_config {
+    char name[MACHINE_NAME_MAX];     /* [machine] name                    */
+    char path[512];                  /* the file it was read from         */
+
+    struct {                         /* [mesh]                            */
+        int rows, cols;
+    } mesh;
+
+    struct {                         /* [partitions] P = RxC              */
+        int count;
+        machine_shape shape[MACHINE_MAX_SHAPES];
+    } part;
+
+    struct {                         /* [cpu]                             */
+        uint64_t clock_hz;
+    } cpu;
+
+    struct {                         /* [memory]                          */
+        uint64_t node_bytes;
+        uint64_t reserve_bytes;      /* kernel, NX buffers, code          */
+    } mem;
+
+    struct {                         /* [network]                         */
+        sim_time router_delay_ps;    /* per hop, paid by the header       */
+        uint64_t channel_bandwidth;  /* bytes/s, each direction of a link */
+        uint64_t injection_bandwidth;/* bytes/s, node -> router           */
+        uint64_t ejection_bandwidth; /* bytes/s, router -> node           */
+        uint64_t packet_bytes;       /* payload per worm; 0 = one worm    */
+        uint64_t header_bytes;       /* added to every worm on the wire   */
+    } net;
+
+    struct {                         /* [nx] software, charged to the CPU */
+        machine_mcycles send_overhead, send_byte;
+        machine_mcycles recv_overhead, recv_byte;
+        machine_mcycles irecv_post, probe, msgdone, msgwait;
+        machine_mcycles gsync_stage;
+    } nx;
+
+    struct {                         /* [pixels]                          */
+        uint64_t record_bytes;       /* simulated bytes per active pixel  */
+    } pix;
+
+    struct {                         /* [costs] node compute              */
+        machine_mcycles vertex_transform, vertex_light;
+        machine_mcycles triangle_fetch, triangle_clip, triangle_setup;
+        machine_mcycles span;
+        machine_mcycles pixel_test, pixel_write, pixel_append;
+        machine_mcycles pixel_clear, pixel_scan, pixel_pack, pixel_merge;
+        machine_mcycles message_handle, poll;
+    } cost;
+} machine_config;
+
+/* Read a machine file into *cfg. Returns 0, or -1 with "FILE:LINE: [section]
+ * key: what was expected" in err (unknown, missing, duplicate or bad keys,
+ * partition shapes that do not multiply to P or do not fit the mesh). */
+int machine_config_load(const char *path, machine_config *cfg,
+                        char *err, size_t errlen);
+
+/* The same, from a string; `name` stands for the file in messages. */
+int machine_config_parse(const char *text, const char *name,
+                         machine_config *cfg, char *err, size_t errlen);
+
+/* CPU time of `mc` thousandths of a cycle, in picoseconds, rounded half
+ * up: ps = floor((mc * 10^12 + D/2) / D) with D = 1000 * clock_hz, exact
+ * integer arithmetic (40 MHz: 25,000 ps a cycle, no rounding ever). */
+sim_time machine_mcycles_to_ps(const machine_config *cfg, uint64_t mc);
+/* The same for whole cycles. */
+sim_time machine_cycles_to_ps(const machine_config *cfg, uint64_t cycles);
+
+/* Time to stream `bytes` at `bandwidth` bytes/s, rounded up to the next
+ * picosecond: ceil(bytes * 10^12 / bandwidth). */
+sim_time machine_stream_ps(uint64_t bytes, uint64_t bandwidth);
+
+/* The default shape for P processors from [partitions]; false when the file
+ * names none. */
+bool machine_default_shape(const machine_config *cfg, int procs,
+                           int *rows, int *cols);
+
+/* Parse "RxC" (R rows of C nodes). Returns 0, or -1 when it is not two
+ * positive integers separated by 'x'. */
+int machine_parse_shape(const char *text, int *rows, int *cols);
+
+/* Choose the partition for P processors: the explicit shape `mesh` ("RxC",
+ * may be NULL for the default), checked to multiply to P and fit the mesh.
+ * Returns 0, or -1 with a message in err. */
+int machine_choose_shape(const machine_config *cfg, int procs,
+                         const char *mesh, int *rows, int *cols,
+                         char *err, size_t errlen);
+
+#endif
