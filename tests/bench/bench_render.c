@@ -1,0 +1,71 @@
+/* bench_render.c: host speed of the rasterizer on the paper's scenes.
+ *
+ * For the teapot (size 50, two-sided) and the tree (size 10) at 512 x 512:
+ * the minimum over several frames of the time to clear a frame and draw
+ * every triangle into it, in ms, and triangles per second at that time.
+ * Usage: bench_render [FRAMES] (default 15).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "render/rast.h"
+#include "scenes/scene.h"
+
+/* Host monotonic time in seconds. */
+static double now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Benchmark one scene; returns 0 or 1 on failure. */
+static int bench(const char *name, int size, bool two_sided, int frames) {
+    scene_options o = {.source = name, .size = size, .ground = -1, .two_sided = two_sided};
+    scene s;
+    char err[256];
+    if (scene_load(&o, &s, err, sizeof err)) {
+        fprintf(stderr, "bench_render: %s\n", err);
+        return 1;
+    }
+    rast_ctx *ctx = rast_prepare(&s, 512, 512, err, sizeof err);
+    rast_frame f;
+    if (!ctx || rast_frame_init(&f, 512, 512)) {
+        fprintf(stderr, "bench_render: %s\n", ctx ? "out of memory" : err);
+        scene_free(&s);
+        return 1;
+    }
+    rast_target t = {.frame = &f};
+    double best = 1e30;
+    rast_counts c;
+    for (int i = 0; i < frames; i++) {
+        memset(&c, 0, sizeof c);
+        double t0 = now();
+        rast_frame_clear(&f, &c);
+        if (rast_draw(ctx, NULL, s.ntris, &t, &c)) {
+            fprintf(stderr, "bench_render: draw failed\n");
+            return 1;
+        }
+        double dt = now() - t0;
+        if (dt < best) best = dt;
+    }
+    printf("%-6s size %2d%s: %7zu triangles, %7.2f ms/frame, %6.2f M triangles/s "
+           "(min of %d; set up %llu, pixels written %llu, frame %016llx)\n",
+           name, size, two_sided ? " two-sided" : "", s.ntris, best * 1e3,
+           (double)s.ntris / best * 1e-6, frames, (unsigned long long)c.tris_setup,
+           (unsigned long long)c.pix_written, (unsigned long long)rast_frame_hash(&f));
+    rast_frame_free(&f);
+    rast_ctx_free(ctx);
+    scene_free(&s);
+    return 0;
+}
+
+/* Run both scenes. */
+int main(int argc, char **argv) {
+    int frames = argc > 1 ? atoi(argv[1]) : 15;
+    if (frames < 1) frames = 1;
+    int rc = bench("teapot", 50, true, frames);
+    rc |= bench("tree", 10, false, frames);
+    return rc;
+}
