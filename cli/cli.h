@@ -32,5 +32,6 @@ extern const char cli_scene_usage[];
 
 /* The subcommands. */
 int cmd_scene(int argc, char **argv);
+int cmd_render(int argc, char **argv);
 
 #endif

@@ -7,6 +7,7 @@
 
 static const cli_command commands[] = {
     {"scene",  cmd_scene,  "SCENE [scene options] [--json] [--nff-out F]"},
+    {"render", cmd_render, "SCENE [scene options] [--width W --height H] [-o F.exr] [--png F.png] [--json]"},
 
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
