@@ -1,0 +1,778 @@
+/* nx.c: the machine object and the NX-style calls (semantics in nx.h).
+ *
+ * Every call that looks at shared state first brings the engine to the
+ * node's local clock (catch_up), so that what it sees is the network at
+ * the simulated time of the call; sim_wait does not yield when the clock
+ * equals now, so "check, then wait" cannot miss a wake-up. Network
+ * callbacks (delivery at the receiver, injection at the sender) run in
+ * events and only move messages between queues, mark requests done and
+ * signal the node's condition.
+ */
+#include "machine/nx.h"
+
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_STATES 32
+
+typedef struct nx_msg nx_msg;
+typedef struct nx_req nx_req;
+
+enum { TAG_UP = 0, TAG_DOWN = 1 };   /* gsync's message kinds */
+
+struct nx_msg {
+    net_transfer xfer;          /* first: the callbacks cast back         */
+    machine *m;
+    long type;
+    bool sys;                   /* gsync's own; never matches user calls  */
+    void *payload;
+    size_t host_bytes;
+    uint64_t sim_bytes;
+    nx_req *send_req;           /* completed at injection, if any         */
+    nx_msg *next;               /* in a node's unexpected queue           */
+    nx_msg *live_prev, *live_next;  /* every message not yet freed        */
+};
+
+enum { REQ_FREE = 0, REQ_SEND, REQ_RECV };
+
+struct nx_req {
+    int kind;
+    bool done;
+    bool take;
+    bool sys;
+    long type;
+    int from;                   /* -1 any                                 */
+    void *buf;
+    size_t maxbytes;
+    int peer;                   /* for reports: destination of a send     */
+    uint64_t sim_bytes;
+    nx_msg *msg;                /* receive: the matched message           */
+    nx_req *next;               /* in the posted list                     */
+};
+
+struct nx_node {
+    machine *m;
+    int rank;
+    sim_proc *proc;
+    nx_program prog;
+    void *arg;
+    sim_cond cond;
+    nx_req *posted_head, *posted_tail;
+    nx_msg *unexp_head, *unexp_tail;
+    nx_req **ids;               /* id - 1 -> request                      */
+    long nids, ids_cap;
+    long *free_ids;
+    long nfree;
+    long info_type;
+    int info_node;
+    uint64_t info_count;
+    size_t info_host;
+    void *take_buf;
+    size_t take_bytes;
+    int state;                  /* index into machine labels, -1 none     */
+    sim_time state_since;
+    sim_time state_ps[MAX_STATES];
+    uint64_t declared;          /* nx_mem_charge minus release           */
+    nx_stats st;
+};
+
+struct machine {
+    sim_engine *eng;
+    machine_config cfg;
+    mesh me;
+    net *net;
+    nx_node *nodes;
+    int n;
+    const char *labels[MAX_STATES];
+    int nlabels;
+    nx_msg *live;
+};
+
+/* ---- machine -------------------------------------------------------- */
+
+/* Allocate the nodes and the network (nx.h). */
+machine *machine_create(sim_engine *eng, const machine_config *cfg,
+                        int rows, int cols) {
+    machine *m = calloc(1, sizeof *m);
+    if (!m) return NULL;
+    m->eng = eng;
+    m->cfg = *cfg;
+    m->me = (mesh){rows, cols};
+    m->net = net_create(eng, cfg, rows, cols);
+    m->n = rows * cols;
+    m->nodes = m->net ? calloc((size_t)m->n, sizeof *m->nodes) : NULL;
+    if (!m->nodes) {
+        net_destroy(m->net);
+        free(m);
+        return NULL;
+    }
+    for (int i = 0; i < m->n; i++) {
+        nx_node *n = &m->nodes[i];
+        n->m = m;
+        n->rank = i;
+        n->state = -1;
+        n->info_node = -1;
+        n->info_type = -1;
+        sim_cond_init(&n->cond);
+        n->st.mem_used = n->st.mem_peak = cfg->mem.reserve_bytes;
+        n->st.mem_peak_what = "reserve";
+    }
+    return m;
+}
+
+/* Unlink a message from the live list and free it with its payload. */
+static void free_msg(machine *m, nx_msg *msg) {
+    if (msg->live_prev) msg->live_prev->live_next = msg->live_next;
+    else m->live = msg->live_next;
+    if (msg->live_next) msg->live_next->live_prev = msg->live_prev;
+    free(msg->payload);
+    free(msg);
+}
+
+/* Free everything (nx.h). */
+void machine_destroy(machine *m) {
+    if (!m) return;
+    while (m->live) free_msg(m, m->live);
+    for (int i = 0; i < m->n; i++) {
+        nx_node *n = &m->nodes[i];
+        for (long k = 0; k < n->nids; k++) free(n->ids[k]);
+        free(n->ids);
+        free(n->free_ids);
+        free(n->take_buf);
+    }
+    free(m->nodes);
+    net_destroy(m->net);
+    free(m);
+}
+
+/* Close the node's current state at its local clock. */
+static void close_state(nx_node *n) {
+    if (n->state >= 0)
+        n->state_ps[n->state] += sim_clock(n->proc) - n->state_since;
+}
+
+/* A node's process: the program, then the bookkeeping of its end. */
+static void node_body(sim_proc *p, void *arg) {
+    nx_node *n = arg;
+    (void)p;
+    n->prog(n, n->arg);
+    close_state(n);
+    n->state = -1;
+    n->st.finish = sim_clock(n->proc);
+    n->st.finished = true;
+}
+
+/* Spawn one node's process (nx.h); a second spawn on a node is ignored. */
+void machine_spawn_node(machine *m, int rank, nx_program prog, void *arg) {
+    if (rank < 0 || rank >= m->n || m->nodes[rank].proc) return;
+    nx_node *n = &m->nodes[rank];
+    char name[64];
+    snprintf(name, sizeof name, "node %d (%d,%d)", rank, mesh_row(&m->me, rank),
+             mesh_col(&m->me, rank));
+    n->prog = prog;
+    n->arg = arg;
+    n->proc = sim_spawn(m->eng, name, node_body, n, 0);
+}
+
+void machine_spawn(machine *m, nx_program prog, void *arg) {
+    for (int i = 0; i < m->n; i++) machine_spawn_node(m, i, prog, arg);
+}
+
+sim_status machine_run(machine *m, nx_program prog, void *arg) {
+    machine_spawn(m, prog, arg);
+    return sim_run(m->eng);
+}
+
+const machine_config *machine_cfg(const machine *m) { return &m->cfg; }
+const mesh *machine_mesh(const machine *m) { return &m->me; }
+int machine_nodes(const machine *m) { return m->n; }
+sim_engine *machine_engine(const machine *m) { return m->eng; }
+const net *machine_net(const machine *m) { return m->net; }
+nx_node *machine_node(machine *m, int rank) {
+    return rank >= 0 && rank < m->n ? &m->nodes[rank] : NULL;
+}
+
+/* ---- results -------------------------------------------------------- */
+
+const char *nx_call_name(nx_call c) {
+    static const char *const names[] = {"csend", "crecv", "msgwait", "gsync"};
+    return (unsigned)c < NX_NCALLS ? names[c] : "?";
+}
+
+const nx_stats *nx_node_stats(const nx_node *n) { return &n->st; }
+
+bool machine_fits(const machine *m) {
+    for (int i = 0; i < m->n; i++)
+        if (m->nodes[i].st.mem_peak > m->cfg.mem.node_bytes) return false;
+    return true;
+}
+
+/* Describe the worst node above the limit (nx.h). */
+int machine_fit_report(const machine *m, char *buf, size_t len) {
+    int worst = -1;
+    for (int i = 0; i < m->n; i++) {
+        uint64_t peak = m->nodes[i].st.mem_peak;
+        if (peak > m->cfg.mem.node_bytes &&
+            (worst < 0 || peak > m->nodes[worst].st.mem_peak))
+            worst = i;
+    }
+    if (len) buf[0] = '\0';
+    if (worst < 0) return -1;
+    const nx_stats *s = &m->nodes[worst].st;
+    snprintf(buf, len, "does not fit: node %d needs %.1f MB (%.1f MB per node; "
+             "peak reached with %s)", worst, (double)s->mem_peak / 1048576.0,
+             (double)m->cfg.mem.node_bytes / 1048576.0, s->mem_peak_what);
+    return worst;
+}
+
+sim_time machine_end_time(const machine *m) {
+    sim_time end = 0;
+    for (int i = 0; i < m->n; i++)
+        if (m->nodes[i].st.finished && m->nodes[i].st.finish > end)
+            end = m->nodes[i].st.finish;
+    return end;
+}
+
+int machine_state_count(const machine *m) { return m->nlabels; }
+const char *machine_state_label(const machine *m, int i) {
+    return i >= 0 && i < m->nlabels ? m->labels[i] : NULL;
+}
+sim_time nx_state_ps(const nx_node *n, int i) {
+    return i >= 0 && i < MAX_STATES ? n->state_ps[i] : 0;
+}
+sim_time nx_state_ps_by_label(const nx_node *n, const char *label) {
+    for (int i = 0; i < n->m->nlabels; i++)
+        if (!strcmp(n->m->labels[i], label)) return n->state_ps[i];
+    return 0;
+}
+
+/* ---- small helpers -------------------------------------------------- */
+
+int nx_mynode(const nx_node *n) { return n->rank; }
+int nx_numnodes(const nx_node *n) { return n->m->n; }
+int nx_myrow(const nx_node *n) { return mesh_row(&n->m->me, n->rank); }
+int nx_mycol(const nx_node *n) { return mesh_col(&n->m->me, n->rank); }
+int nx_rows(const nx_node *n) { return n->m->me.rows; }
+int nx_cols(const nx_node *n) { return n->m->me.cols; }
+int nx_node_at(const nx_node *n, int row, int col) { return mesh_rank(&n->m->me, row, col); }
+const machine_config *nx_config(const nx_node *n) { return &n->m->cfg; }
+sim_proc *nx_proc(nx_node *n) { return n->proc; }
+sim_time nx_clock(const nx_node *n) { return sim_clock(n->proc); }
+
+/* Bring the engine to the node's clock before looking at shared state. */
+static void catch_up(nx_node *n) {
+    if (sim_clock(n->proc) > sim_now(n->m->eng)) sim_sync(n->proc);
+}
+
+/* Charge NX software time. */
+static void nx_cpu(nx_node *n, machine_mcycles mc) {
+    sim_time ps = machine_mcycles_to_ps(&n->m->cfg, mc);
+    sim_charge(n->proc, ps);
+    n->st.nx_cpu_ps += ps;
+}
+
+/* Block until *flag is set (the node must have caught up), timing it
+ * against `call`; `why` is what a deadlock report shows. */
+static void wait_flag(nx_node *n, const bool *flag, nx_call call, const char *why) {
+    sim_time t0 = sim_clock(n->proc);
+    while (!*flag) sim_wait(n->proc, &n->cond, SIM_NEVER, why);
+    n->st.blocked_ps[call] += sim_clock(n->proc) - t0;
+}
+
+/* Memory bookkeeping shared by declared buffers and unexpected messages. */
+static void mem_add(nx_node *n, uint64_t bytes, const char *what) {
+    n->st.mem_used += bytes;
+    if (n->st.mem_used > n->st.mem_peak) {
+        n->st.mem_peak = n->st.mem_used;
+        n->st.mem_peak_what = what;
+    }
+}
+
+/* "type 7" or "any type", for reports. */
+static const char *type_text(long type, char *buf, size_t len) {
+    if (type == NX_ANY) snprintf(buf, len, "any type");
+    else snprintf(buf, len, "type %ld", type);
+    return buf;
+}
+
+/* ---- requests and ids ----------------------------------------------- */
+
+/* A fresh request with an id (> 0). */
+static nx_req *alloc_req(nx_node *n, long *id) {
+    long k;
+    if (n->nfree) {
+        k = n->free_ids[--n->nfree];
+    } else {
+        if (n->nids == n->ids_cap) {
+            long cap = n->ids_cap ? n->ids_cap * 2 : 16;
+            nx_req **ids = realloc(n->ids, (size_t)cap * sizeof *ids);
+            long *fr = realloc(n->free_ids, (size_t)cap * sizeof *fr);
+            if (!ids || !fr) abort();
+            n->ids = ids;
+            n->free_ids = fr;
+            n->ids_cap = cap;
+        }
+        k = n->nids++;
+        n->ids[k] = malloc(sizeof(nx_req));
+        if (!n->ids[k]) abort();
+    }
+    memset(n->ids[k], 0, sizeof(nx_req));
+    *id = k + 1;
+    return n->ids[k];
+}
+
+/* The request of an id, or abort the run for an id not in use. */
+static nx_req *lookup(nx_node *n, long id, const char *call) {
+    if (id < 1 || id > n->nids || n->ids[id - 1]->kind == REQ_FREE)
+        sim_abort(n->proc, "%s: node %d has no message id %ld", call, n->rank, id);
+    return n->ids[id - 1];
+}
+
+static void release_id(nx_node *n, long id) {
+    n->ids[id - 1]->kind = REQ_FREE;
+    n->free_ids[n->nfree++] = id - 1;
+}
+
+static bool matches(long type, int from, bool sys, const nx_msg *msg) {
+    return msg->sys == sys && (type == NX_ANY || type == msg->type) &&
+           (from < 0 || from == msg->xfer.src);
+}
+
+/* The earliest arrived unexpected message that matches; unlinked (and its
+ * memory released) when `take` is set. */
+static nx_msg *find_unexpected(nx_node *n, long type, int from, bool sys, bool take) {
+    nx_msg *prev = NULL;
+    for (nx_msg *msg = n->unexp_head; msg; prev = msg, msg = msg->next) {
+        if (!matches(type, from, sys, msg)) continue;
+        if (take) {
+            if (prev) prev->next = msg->next;
+            else n->unexp_head = msg->next;
+            if (n->unexp_tail == msg) n->unexp_tail = prev;
+            if (!msg->sys) {
+                n->st.unexpected_bytes -= msg->sim_bytes;
+                n->st.mem_used -= msg->sim_bytes;
+            }
+        }
+        return msg;
+    }
+    return NULL;
+}
+
+static void post(nx_node *n, nx_req *r) {
+    r->next = NULL;
+    if (n->posted_tail) n->posted_tail->next = r;
+    else n->posted_head = r;
+    n->posted_tail = r;
+}
+
+/* ---- network callbacks (events) ------------------------------------- */
+
+/* The last byte left the sender: a csend returns, an isend completes. */
+static void on_injected(net_transfer *t, sim_time at) {
+    (void)at;
+    nx_msg *msg = (nx_msg *)t;
+    nx_req *r = msg->send_req;
+    msg->send_req = NULL;
+    if (r) {
+        r->done = true;
+        sim_signal_all(msg->m->eng, &msg->m->nodes[t->src].cond);
+    }
+}
+
+/* The message is at the receiver: hand it to the first matching posted
+ * receive, or queue it as unexpected (counted in memory). */
+static void on_delivered(net_transfer *t, sim_time at) {
+    nx_msg *msg = (nx_msg *)t;
+    machine *m = msg->m;
+    nx_node *n = &m->nodes[t->dst];
+    m->nodes[t->src].st.contention_ps += at - t->start - t->ideal_ps;
+    nx_req *prev = NULL;
+    for (nx_req *r = n->posted_head; r; prev = r, r = r->next) {
+        if (!matches(r->type, r->from, r->sys, msg)) continue;
+        if (prev) prev->next = r->next;
+        else n->posted_head = r->next;
+        if (n->posted_tail == r) n->posted_tail = prev;
+        r->msg = msg;
+        r->done = true;
+        sim_signal_all(m->eng, &n->cond);
+        return;
+    }
+    msg->next = NULL;
+    if (n->unexp_tail) n->unexp_tail->next = msg;
+    else n->unexp_head = msg;
+    n->unexp_tail = msg;
+    if (!msg->sys) {
+        n->st.unexpected_bytes += msg->sim_bytes;
+        if (n->st.unexpected_bytes > n->st.unexpected_peak)
+            n->st.unexpected_peak = n->st.unexpected_bytes;
+        mem_add(n, msg->sim_bytes, "unexpected messages");
+    }
+}
+
+/* ---- sends ---------------------------------------------------------- */
+
+/* Charge the send software, catch up, and offer the message to the
+ * network; `r` (may be NULL) completes at injection. */
+static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_bytes,
+                       uint64_t sim_bytes, int dest, int flags, bool sys,
+                       const char *call) {
+    machine *m = n->m;
+    if (dest < 0 || dest >= m->n)
+        sim_abort(n->proc, "%s: node %d sends to node %d, outside the %d-node "
+                  "partition", call, n->rank, dest, m->n);
+    if (type < 0)
+        sim_abort(n->proc, "%s: node %d: message type %ld is negative", call,
+                  n->rank, type);
+    if (host_bytes && !buf)
+        sim_abort(n->proc, "%s: node %d: %zu payload bytes at NULL", call,
+                  n->rank, host_bytes);
+    if (sys)
+        nx_cpu(n, m->cfg.nx.gsync_stage);
+    else
+        nx_cpu(n, m->cfg.nx.send_overhead + m->cfg.nx.send_byte * sim_bytes);
+    catch_up(n);
+
+    nx_msg *msg = calloc(1, sizeof *msg);
+    if (!msg) abort();
+    msg->m = m;
+    msg->type = type;
+    msg->sys = sys;
+    msg->host_bytes = host_bytes;
+    msg->sim_bytes = sim_bytes;
+    if (host_bytes) {
+        if (flags & NX_GIVE) {
+            msg->payload = buf;
+        } else {
+            msg->payload = malloc(host_bytes);
+            if (!msg->payload) abort();
+            memcpy(msg->payload, buf, host_bytes);
+        }
+    } else if (flags & NX_GIVE) {
+        free(buf);
+    }
+    msg->live_next = m->live;
+    if (m->live) m->live->live_prev = msg;
+    m->live = msg;
+
+    if (r) {
+        r->kind = REQ_SEND;
+        r->done = false;
+        r->type = type;
+        r->peer = dest;
+        r->sim_bytes = sim_bytes;
+    }
+    msg->send_req = r;
+    msg->xfer.src = n->rank;
+    msg->xfer.dst = dest;
+    msg->xfer.bytes = sim_bytes;
+    msg->xfer.injected = on_injected;
+    msg->xfer.delivered = on_delivered;
+    msg->xfer.ud = msg;
+    if (sys) {
+        n->st.sys_msgs++;
+    } else {
+        n->st.msgs_sent++;
+        n->st.bytes_sent += sim_bytes;
+    }
+    net_send(m->net, &msg->xfer);
+}
+
+void nx_csendx(nx_node *n, long type, void *buf, size_t host_bytes,
+               uint64_t sim_bytes, int dest, int flags) {
+    nx_req r = {0};
+    start_send(n, &r, type, buf, host_bytes, sim_bytes, dest, flags, false, "csend");
+    char why[96];
+    snprintf(why, sizeof why, "csend(type %ld, %" PRIu64 " bytes to node %d)", type,
+             sim_bytes, dest);
+    wait_flag(n, &r.done, NX_CALL_CSEND, why);
+}
+
+void nx_csend(nx_node *n, long type, const void *buf, size_t bytes, int dest) {
+    nx_csendx(n, type, (void *)buf, bytes, bytes, dest, NX_COPY);
+}
+
+long nx_isendx(nx_node *n, long type, void *buf, size_t host_bytes,
+               uint64_t sim_bytes, int dest, int flags) {
+    long id;
+    nx_req *r = alloc_req(n, &id);
+    start_send(n, r, type, buf, host_bytes, sim_bytes, dest, flags, false, "isend");
+    return id;
+}
+
+long nx_isend(nx_node *n, long type, const void *buf, size_t bytes, int dest) {
+    return nx_isendx(n, type, (void *)buf, bytes, bytes, dest, NX_COPY);
+}
+
+/* ---- receives ------------------------------------------------------- */
+
+/* Hand the payload of the last _take receive over to the caller. */
+void *nx_take_payload(nx_node *n, size_t *host_bytes) {
+    void *p = n->take_buf;
+    if (host_bytes) *host_bytes = n->take_bytes;
+    n->take_buf = NULL;
+    n->take_bytes = 0;
+    return p;
+}
+
+/* Finish a receive of msg: charge the receive software, record the info,
+ * copy or hand over the payload, free the message. Returns host bytes. */
+static size_t complete_recv(nx_node *n, nx_msg *msg, void *buf, size_t maxbytes,
+                            bool take, const char *call) {
+    machine *m = n->m;
+    size_t host = msg->host_bytes;
+    if (msg->sys) {
+        nx_cpu(n, m->cfg.nx.gsync_stage);
+        n->st.sys_msgs++;
+        free_msg(m, msg);
+        return 0;
+    }
+    nx_cpu(n, m->cfg.nx.recv_overhead + m->cfg.nx.recv_byte * msg->sim_bytes);
+    n->info_type = msg->type;
+    n->info_node = msg->xfer.src;
+    n->info_count = msg->sim_bytes;
+    n->info_host = host;
+    n->st.msgs_recv++;
+    n->st.bytes_recv += msg->sim_bytes;
+    if (take) {
+        free(n->take_buf);
+        n->take_buf = msg->payload;
+        n->take_bytes = host;
+        msg->payload = NULL;
+    } else if (host) {
+        if (host > maxbytes)
+            sim_abort(n->proc, "%s: node %d: a message of %zu bytes (type %ld from "
+                      "node %d) does not fit a buffer of %zu bytes", call, n->rank,
+                      host, msg->type, msg->xfer.src, maxbytes);
+        memcpy(buf, msg->payload, host);
+    }
+    free_msg(m, msg);
+    return host;
+}
+
+/* A blocking receive: an arrived message, or post and wait for one. */
+static size_t recv_blocking(nx_node *n, long type, int from, bool sys, void *buf,
+                            size_t maxbytes, bool take, nx_call call, const char *why) {
+    catch_up(n);
+    nx_msg *msg = find_unexpected(n, type, from, sys, true);
+    if (!msg) {
+        nx_req r = {0};
+        r.kind = REQ_RECV;
+        r.type = type;
+        r.from = from;
+        r.sys = sys;
+        post(n, &r);
+        wait_flag(n, &r.done, call, why);
+        msg = r.msg;
+    }
+    return complete_recv(n, msg, buf, maxbytes, take, nx_call_name(call));
+}
+
+/* Check a receive's type argument. */
+static void check_recv_type(nx_node *n, long type, const char *call) {
+    if (type < NX_ANY)
+        sim_abort(n->proc, "%s: node %d: message type %ld (expected >= 0 or -1 "
+                  "for any)", call, n->rank, type);
+}
+
+size_t nx_crecv(nx_node *n, long type, void *buf, size_t maxbytes) {
+    char why[64], t[32];
+    check_recv_type(n, type, "crecv");
+    snprintf(why, sizeof why, "crecv(%s)", type_text(type, t, sizeof t));
+    return recv_blocking(n, type, -1, false, buf, maxbytes, false, NX_CALL_CRECV, why);
+}
+
+void *nx_crecv_take(nx_node *n, long type, size_t *host_bytes) {
+    char why[64], t[32];
+    check_recv_type(n, type, "crecv");
+    snprintf(why, sizeof why, "crecv(%s)", type_text(type, t, sizeof t));
+    recv_blocking(n, type, -1, false, NULL, 0, true, NX_CALL_CRECV, why);
+    return nx_take_payload(n, host_bytes);
+}
+
+/* Post an asynchronous receive, matched at once if it has arrived. */
+static long irecv_common(nx_node *n, long type, void *buf, size_t maxbytes, bool take) {
+    check_recv_type(n, type, "irecv");
+    nx_cpu(n, n->m->cfg.nx.irecv_post);
+    catch_up(n);
+    long id;
+    nx_req *r = alloc_req(n, &id);
+    r->kind = REQ_RECV;
+    r->type = type;
+    r->from = -1;
+    r->buf = buf;
+    r->maxbytes = maxbytes;
+    r->take = take;
+    nx_msg *msg = find_unexpected(n, type, -1, false, true);
+    if (msg) {
+        r->msg = msg;
+        r->done = true;
+    } else {
+        post(n, r);
+    }
+    return id;
+}
+
+long nx_irecv(nx_node *n, long type, void *buf, size_t maxbytes) {
+    return irecv_common(n, type, buf, maxbytes, false);
+}
+
+long nx_irecv_take(nx_node *n, long type) {
+    return irecv_common(n, type, NULL, 0, true);
+}
+
+/* Complete a done request and free its id. */
+static void finish_req(nx_node *n, nx_req *r, long id, const char *call) {
+    if (r->kind == REQ_RECV)
+        complete_recv(n, r->msg, r->buf, r->maxbytes, r->take, call);
+    release_id(n, id);
+}
+
+/* Describe what an id waits for. */
+static void req_text(const nx_req *r, long id, char *buf, size_t len) {
+    char t[32];
+    if (r->kind == REQ_SEND)
+        snprintf(buf, len, "id %ld: isend(type %ld, %" PRIu64 " bytes to node %d)",
+                 id, r->type, r->sim_bytes, r->peer);
+    else
+        snprintf(buf, len, "id %ld: irecv(%s)", id, type_text(r->type, t, sizeof t));
+}
+
+int nx_msgdone(nx_node *n, long id) {
+    nx_req *r = lookup(n, id, "msgdone");
+    sim_time cost = machine_mcycles_to_ps(&n->m->cfg, n->m->cfg.nx.msgdone);
+    n->st.msgdone_polls++;
+    catch_up(n);
+    if (r->done) {
+        sim_charge(n->proc, cost);
+        n->st.nx_cpu_ps += cost;
+        finish_req(n, r, id, "msgdone");
+        return 1;
+    }
+    char why[96], what[80];
+    req_text(r, id, what, sizeof what);
+    snprintf(why, sizeof why, "msgdone(%s)", what);
+    n->st.nx_cpu_ps += cost;
+    sim_poll_yield(n->proc, cost, why);
+    return 0;
+}
+
+void nx_msgwait(nx_node *n, long id) {
+    nx_req *r = lookup(n, id, "msgwait");
+    nx_cpu(n, n->m->cfg.nx.msgwait);
+    catch_up(n);
+    char why[96], what[80];
+    req_text(r, id, what, sizeof what);
+    snprintf(why, sizeof why, "msgwait(%s)", what);
+    wait_flag(n, &r->done, NX_CALL_MSGWAIT, why);
+    finish_req(n, r, id, "msgwait");
+}
+
+int nx_iprobe(nx_node *n, long type) {
+    check_recv_type(n, type, "iprobe");
+    sim_time cost = machine_mcycles_to_ps(&n->m->cfg, n->m->cfg.nx.probe);
+    n->st.probes++;
+    catch_up(n);
+    nx_msg *msg = find_unexpected(n, type, -1, false, false);
+    n->st.nx_cpu_ps += cost;
+    if (msg) {
+        sim_charge(n->proc, cost);
+        n->st.probes_found++;
+        n->info_type = msg->type;
+        n->info_node = msg->xfer.src;
+        n->info_count = msg->sim_bytes;
+        n->info_host = msg->host_bytes;
+        return 1;
+    }
+    char why[64], t[32];
+    snprintf(why, sizeof why, "iprobe(%s)", type_text(type, t, sizeof t));
+    sim_poll_yield(n->proc, cost, why);
+    return 0;
+}
+
+uint64_t nx_infocount(const nx_node *n) { return n->info_count; }
+size_t nx_infohostbytes(const nx_node *n) { return n->info_host; }
+int nx_infonode(const nx_node *n) { return n->info_node; }
+long nx_infotype(const nx_node *n) { return n->info_type; }
+
+/* ---- gsync ---------------------------------------------------------- */
+
+/* Receive gsync's message of kind `tag` from node `from`. */
+static void gsync_recv(nx_node *n, int tag, int from) {
+    char why[64];
+    snprintf(why, sizeof why, "gsync (%s, waiting for node %d)",
+             tag == TAG_UP ? "fan-in" : "fan-out", from);
+    recv_blocking(n, tag, from, true, NULL, 0, false, NX_CALL_GSYNC, why);
+}
+
+/* Binary tree over the ranks: children report up, node 0 releases down. */
+void nx_gsync(nx_node *n) {
+    int r = n->rank, p = n->m->n;
+    int child[2] = {2 * r + 1, 2 * r + 2};
+    for (int i = 0; i < 2; i++)
+        if (child[i] < p) gsync_recv(n, TAG_UP, child[i]);
+    if (r > 0) {
+        int parent = (r - 1) / 2;
+        start_send(n, NULL, TAG_UP, NULL, 0, 0, parent, NX_COPY, true, "gsync");
+        gsync_recv(n, TAG_DOWN, parent);
+    }
+    for (int i = 0; i < 2; i++)
+        if (child[i] < p)
+            start_send(n, NULL, TAG_DOWN, NULL, 0, 0, child[i], NX_COPY, true, "gsync");
+}
+
+/* ---- compute, states, memory ---------------------------------------- */
+
+void nx_charge_mcycles(nx_node *n, uint64_t mcycles) {
+    sim_time ps = machine_mcycles_to_ps(&n->m->cfg, mcycles);
+    sim_charge(n->proc, ps);
+    n->st.compute_ps += ps;
+}
+
+void nx_charge_cycles(nx_node *n, uint64_t cycles) {
+    sim_time ps = machine_cycles_to_ps(&n->m->cfg, cycles);
+    sim_charge(n->proc, ps);
+    n->st.compute_ps += ps;
+}
+
+void nx_compute(nx_node *n, uint64_t cycles) { nx_charge_cycles(n, cycles); }
+
+void nx_charge_work(nx_node *n, uint64_t count, machine_mcycles cost) {
+    unsigned __int128 mc = (unsigned __int128)count * cost;
+    if (mc > UINT64_MAX)
+        sim_abort(n->proc, "node %d: %" PRIu64 " operations of %" PRIu64
+                  " mcycles overflow", n->rank, count, cost);
+    nx_charge_mcycles(n, (uint64_t)mc);
+}
+
+/* Find or add a label in the machine's table (nx.h). */
+void nx_set_state(nx_node *n, const char *label) {
+    machine *m = n->m;
+    int i;
+    for (i = 0; i < m->nlabels; i++)
+        if (m->labels[i] == label || !strcmp(m->labels[i], label)) break;
+    if (i == m->nlabels) {
+        if (m->nlabels == MAX_STATES)
+            sim_abort(n->proc, "nx_set_state: more than %d state labels", MAX_STATES);
+        m->labels[m->nlabels++] = label;
+    }
+    close_state(n);
+    n->state = i;
+    n->state_since = sim_clock(n->proc);
+    sim_mark_state(n->proc, label);
+}
+
+bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what) {
+    n->declared += bytes;
+    mem_add(n, bytes, what);
+    return n->st.mem_used <= n->m->cfg.mem.node_bytes;
+}
+
+void nx_mem_release(nx_node *n, uint64_t bytes) {
+    if (bytes > n->declared)
+        sim_abort(n->proc, "nx_mem_release: node %d releases %" PRIu64 " bytes, "
+                  "only %" PRIu64 " declared", n->rank, bytes, n->declared);
+    n->declared -= bytes;
+    n->st.mem_used -= bytes;
+}

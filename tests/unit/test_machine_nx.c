@@ -1,0 +1,404 @@
+/* test_machine_nx.c: node programs on the simulated machine: NX calls,
+ * their software costs, gsync, states, memory and the deadlock report. */
+#include <criterion/criterion.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "machine/nx.h"
+
+static machine_config load_delta(void) {
+    machine_config c;
+    char err[512] = "";
+    cr_assert_eq(machine_config_load("machine/delta.ini", &c, err, sizeof err), 0, "%s", err);
+    return c;
+}
+
+/* A machine on a fresh engine; free with done(). */
+typedef struct rig {
+    sim_engine *eng;
+    machine *m;
+    machine_config cfg;
+} rig;
+
+static rig make_with(const machine_config *c, int rows, int cols, const sim_config *sc) {
+    rig r = {.cfg = *c};
+    r.eng = sim_create(sc);
+    r.m = machine_create(r.eng, c, rows, cols);
+    cr_assert_not_null(r.m);
+    return r;
+}
+
+static rig make(const machine_config *c, int rows, int cols) {
+    return make_with(c, rows, cols, NULL);
+}
+
+static void done(rig *r) {
+    machine_destroy(r->m);
+    sim_destroy(r->eng);
+}
+
+/* ---- csend / crecv closed form ------------------------------------- */
+
+typedef struct pp {
+    int peer;
+    uint64_t bytes;
+    sim_time recv_done;     /* receiver's clock after crecv */
+    sim_time send_done;     /* sender's clock after csend   */
+    char buf[64];
+} pp;
+
+static void one_way(nx_node *me, void *arg) {
+    pp *p = arg;
+    char *data = calloc(1, p->bytes + 1);
+    if (nx_mynode(me) == 0) {
+        memcpy(data, "hello", p->bytes < 5 ? p->bytes : 5);
+        nx_csendx(me, 7, data, p->bytes < 5 ? p->bytes : 5, p->bytes, p->peer, NX_COPY);
+        p->send_done = nx_clock(me);
+    } else if (nx_mynode(me) == p->peer) {
+        size_t got = nx_crecv(me, 7, p->buf, sizeof p->buf);
+        p->recv_done = nx_clock(me);
+        cr_assert_eq(got, p->bytes < 5 ? p->bytes : 5);
+        cr_assert_eq(nx_infocount(me), p->bytes);
+        cr_assert_eq(nx_infonode(me), 0);
+        cr_assert_eq(nx_infotype(me), 7);
+    }
+    free(data);
+}
+
+/* cyc(send) + hops * delay + stream(bytes + header) + cyc(recv), exactly */
+static sim_time closed_form(const machine_config *c, int hops, uint64_t bytes) {
+    sim_time s = machine_mcycles_to_ps(c, c->nx.send_overhead + c->nx.send_byte * bytes);
+    sim_time r = machine_mcycles_to_ps(c, c->nx.recv_overhead + c->nx.recv_byte * bytes);
+    return s + hops * c->net.router_delay_ps +
+           machine_stream_ps(bytes + c->net.header_bytes, c->net.channel_bandwidth) + r;
+}
+
+Test(machine_nx, csend_crecv_closed_form) {
+    machine_config c = load_delta();
+    const uint64_t sizes[] = {0, 64, 1024, 16384, 131072, 1048576};
+    const int hops[] = {1, 12, 31};
+    for (size_t i = 0; i < 6; i++)
+        for (size_t h = 0; h < 3; h++) {
+            rig r = make(&c, 1, 32);
+            pp p = {.peer = hops[h], .bytes = sizes[i]};
+            cr_assert_eq(machine_run(r.m, one_way, &p), SIM_DONE, "%s", sim_report(r.eng));
+            sim_time want = closed_form(&c, hops[h], sizes[i]);
+            cr_assert_eq(p.recv_done, want, "%llu bytes %d hops: %lld, want %lld",
+                         (unsigned long long)sizes[i], hops[h], (long long)p.recv_done,
+                         (long long)want);
+            sim_time sw = machine_mcycles_to_ps(&c, c.nx.send_overhead + c.nx.send_byte * sizes[i]);
+            sim_time st = machine_stream_ps(sizes[i] + 16, 25000000);
+            sim_time hd = hops[h] * c.net.router_delay_ps;
+            cr_assert_eq(p.send_done, sw + (st > hd ? st : hd), "csend returns at injection");
+            if (sizes[i] >= 5) cr_assert_eq(memcmp(p.buf, "hello", 5), 0);
+            const nx_stats *s0 = nx_node_stats(machine_node(r.m, 0));
+            cr_assert_eq(s0->msgs_sent, 1);
+            cr_assert_eq(s0->bytes_sent, sizes[i]);
+            done(&r);
+        }
+}
+
+Test(machine_nx, packets_keep_the_closed_form_with_pipelining) {
+    machine_config c = load_delta();
+    c.net.packet_bytes = 4096;
+    rig r = make(&c, 1, 32);
+    pp p = {.peer = 9, .bytes = 10000};      /* 4096 + 4096 + 1808 */
+    cr_assert_eq(machine_run(r.m, one_way, &p), SIM_DONE);
+    sim_time s1 = machine_stream_ps(4096 + 16, 25000000), s3 = machine_stream_ps(1808 + 16, 25000000);
+    sim_time want = machine_mcycles_to_ps(&c, c.nx.send_overhead + c.nx.send_byte * 10000) +
+                    2 * s1 + 9 * c.net.router_delay_ps + s3 +
+                    machine_mcycles_to_ps(&c, c.nx.recv_overhead + c.nx.recv_byte * 10000);
+    cr_assert_eq(p.recv_done, want);
+    done(&r);
+}
+
+/* ---- asynchronous calls, probing, hand-over ------------------------ */
+
+static void async_prog(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) == 0) {
+        int *v = malloc(4 * sizeof *v);
+        for (int i = 0; i < 4; i++) v[i] = 10 + i;
+        long id = nx_isendx(me, 3, v, 4 * sizeof *v, 1000, 1, NX_GIVE);
+        int polls = 0;
+        while (!nx_msgdone(me, id)) polls++;
+        cr_assert_gt(polls, 0, "a 1000-byte send takes a while");
+        long id2 = nx_isend(me, 4, "xyz", 4, 1);
+        nx_msgwait(me, id2);
+        nx_csend(me, 5, "late", 5, 1);
+    } else {
+        /* wait for the type-4 message to arrive before asking for anything */
+        while (!nx_iprobe(me, 4)) {}
+        cr_assert_eq(nx_infotype(me), 4);
+        cr_assert_eq(nx_infocount(me), 4);
+        /* type 3 arrived first and is buffered */
+        size_t hb;
+        int *v = nx_crecv_take(me, 3, &hb);
+        cr_assert_eq(hb, 4 * sizeof(int));
+        cr_assert_eq(nx_infocount(me), 1000);
+        for (int i = 0; i < 4; i++) cr_assert_eq(v[i], 10 + i);
+        free(v);
+        char buf[8];
+        long id = nx_irecv(me, NX_ANY, buf, sizeof buf);
+        nx_msgwait(me, id);
+        cr_assert_str_eq(buf, "xyz");
+        long id3 = nx_irecv_take(me, 5);
+        while (!nx_msgdone(me, id3)) {}
+        size_t n;
+        char *late = nx_take_payload(me, &n);
+        cr_assert_eq(n, 5);
+        cr_assert_str_eq(late, "late");
+        free(late);
+        cr_assert_eq(nx_node_stats(me)->msgs_recv, 3);
+        cr_assert_gt(nx_node_stats(me)->probes, 1);
+        cr_assert_eq(nx_node_stats(me)->probes_found, 1);
+    }
+}
+
+Test(machine_nx, isend_irecv_probe_msgdone_take) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    cr_assert_eq(machine_run(r.m, async_prog, NULL), SIM_DONE, "%s", sim_report(r.eng));
+    const nx_stats *s1 = nx_node_stats(machine_node(r.m, 1));
+    cr_assert_eq(s1->unexpected_bytes, 0);
+    cr_assert_eq(s1->unexpected_peak, 1004, "types 3 and 4 waited together");
+    done(&r);
+}
+
+/* ---- gsync ----------------------------------------------------------- */
+
+static void gsync_prog(nx_node *me, void *arg) {
+    sim_time *out = arg;
+    if (nx_mynode(me) == 1) nx_compute(me, 4000);   /* node 1 arrives late */
+    nx_gsync(me);
+    out[nx_mynode(me)] = nx_clock(me);
+}
+
+Test(machine_nx, gsync_two_nodes_exact) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    sim_time out[2];
+    cr_assert_eq(machine_run(r.m, gsync_prog, out), SIM_DONE);
+    sim_time g = machine_mcycles_to_ps(&c, c.nx.gsync_stage);
+    sim_time hop = c.net.router_delay_ps + machine_stream_ps(c.net.header_bytes, 25000000);
+    sim_time late = machine_cycles_to_ps(&c, 4000);
+    cr_assert_eq(out[0], late + g + hop + g + g, "node 0 leaves after sending down");
+    cr_assert_eq(out[1], late + g + hop + g + g + hop + g);
+    cr_assert_eq(nx_node_stats(machine_node(r.m, 0))->blocked_ps[NX_CALL_GSYNC],
+                 late + g + hop);
+    done(&r);
+}
+
+static void gsync_many(nx_node *me, void *arg) {
+    sim_time *out = arg;
+    nx_compute(me, 100 * (uint64_t)(nx_mynode(me) % 7));
+    for (int i = 0; i < 3; i++) nx_gsync(me);
+    out[nx_mynode(me)] = nx_clock(me);
+}
+
+Test(machine_nx, gsync_is_a_barrier_on_the_whole_delta) {
+    machine_config c = load_delta();
+    rig r = make(&c, 16, 32);
+    sim_time *out = calloc(512, sizeof *out);
+    cr_assert_eq(machine_run(r.m, gsync_many, out), SIM_DONE, "%s", sim_report(r.eng));
+    /* nobody leaves the last gsync before the latest arrival at the first */
+    sim_time last_arrival = machine_cycles_to_ps(&c, 600);
+    for (int i = 0; i < 512; i++) cr_assert_gt(out[i], last_arrival);
+    cr_assert_eq(nx_node_stats(machine_node(r.m, 0))->sys_msgs, 3 * 4);
+    free(out);
+    done(&r);
+}
+
+/* ---- states ------------------------------------------------------------ */
+
+static void states_prog(nx_node *me, void *arg) {
+    (void)arg;
+    nx_set_state(me, "render");
+    nx_compute(me, 1000);
+    nx_set_state(me, "compose");
+    nx_charge_work(me, 10, 50500);          /* 10 x 50.5 cycles */
+    nx_set_state(me, "render");
+    nx_charge_mcycles(me, 1500);
+}
+
+Test(machine_nx, state_times_accumulate) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 1);
+    cr_assert_eq(machine_run(r.m, states_prog, NULL), SIM_DONE);
+    nx_node *n = machine_node(r.m, 0);
+    cr_assert_eq(machine_state_count(r.m), 2);
+    cr_assert_eq(nx_state_ps_by_label(n, "render"), 1001500LL * 25);
+    cr_assert_eq(nx_state_ps_by_label(n, "compose"), 505000LL * 25);
+    cr_assert_eq(nx_node_stats(n)->compute_ps, (1001500LL + 505000) * 25);
+    cr_assert_eq(machine_end_time(r.m), (1001500LL + 505000) * 25);
+    done(&r);
+}
+
+/* ---- memory ------------------------------------------------------------ */
+
+static void mem_prog(nx_node *me, void *arg) {
+    uint64_t *mb = arg;
+    cr_assert(nx_mem_charge(me, 4u << 20, "frame buffer"));
+    bool fits = nx_mem_charge(me, mb[nx_mynode(me)] << 20, "triangles");
+    cr_assert_eq(fits, 2 + 4 + mb[nx_mynode(me)] <= 16);
+    nx_mem_release(me, mb[nx_mynode(me)] << 20);
+}
+
+Test(machine_nx, memory_limit_is_recorded_not_fatal) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 3);
+    uint64_t mb[3] = {10, 11, 9};     /* node 1: 2 + 4 + 11 = 17 MB */
+    cr_assert_eq(machine_run(r.m, mem_prog, mb), SIM_DONE);
+    cr_assert_not(machine_fits(r.m));
+    char buf[200];
+    cr_assert_eq(machine_fit_report(r.m, buf, sizeof buf), 1);
+    cr_assert(strstr(buf, "does not fit: node 1 needs 17.0 MB"), "%s", buf);
+    cr_assert(strstr(buf, "triangles"), "%s", buf);
+    cr_assert_eq(nx_node_stats(machine_node(r.m, 0))->mem_peak, 16u << 20);
+    cr_assert_eq(nx_node_stats(machine_node(r.m, 1))->mem_used, 6u << 20);
+    done(&r);
+    mb[1] = 10;
+    r = make(&c, 1, 3);
+    cr_assert_eq(machine_run(r.m, mem_prog, mb), SIM_DONE);
+    cr_assert(machine_fits(r.m));
+    cr_assert_eq(machine_fit_report(r.m, buf, sizeof buf), -1);
+    done(&r);
+}
+
+static void flood_prog(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) == 0) {
+        for (int i = 0; i < 3; i++) nx_csendx(me, 1, NULL, 0, 5u << 20, 1, NX_COPY);
+    } else {
+        nx_compute(me, 40000000ull * 10);     /* 10 s: everything has arrived */
+        for (int i = 0; i < 3; i++) nx_crecv(me, 1, NULL, 0);
+    }
+}
+
+Test(machine_nx, unexpected_messages_count_in_memory) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    cr_assert_eq(machine_run(r.m, flood_prog, NULL), SIM_DONE);
+    const nx_stats *s = nx_node_stats(machine_node(r.m, 1));
+    cr_assert_eq(s->mem_peak, (2u << 20) + (15u << 20));
+    cr_assert_str_eq(s->mem_peak_what, "unexpected messages");
+    cr_assert_eq(s->mem_used, 2u << 20);
+    cr_assert_not(machine_fits(r.m));
+    done(&r);
+}
+
+/* ---- deadlock ------------------------------------------------------------ */
+
+static void stuck_prog(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) == 2) return;
+    nx_crecv(me, 40 + nx_mynode(me), NULL, 0);
+}
+
+Test(machine_nx, deadlock_report_names_nodes_in_crecv) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 3);
+    cr_assert_eq(machine_run(r.m, stuck_prog, NULL), SIM_DEADLOCK);
+    const char *rep = sim_report(r.eng);
+    cr_assert(strstr(rep, "node 0 (0,0)"), "%s", rep);
+    cr_assert(strstr(rep, "crecv(type 40)"), "%s", rep);
+    cr_assert(strstr(rep, "node 1 (0,1)"), "%s", rep);
+    cr_assert(strstr(rep, "crecv(type 41)"), "%s", rep);
+    cr_assert_null(strstr(rep, "node 2 (0,2)"), "%s", rep);
+    done(&r);
+}
+
+static void wait_forever(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) == 0) {
+        long id = nx_irecv(me, 9, NULL, 0);
+        nx_msgwait(me, id);
+    } else {
+        nx_gsync(me);
+    }
+}
+
+Test(machine_nx, deadlock_report_names_msgwait_and_gsync) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    cr_assert_eq(machine_run(r.m, wait_forever, NULL), SIM_DEADLOCK);
+    const char *rep = sim_report(r.eng);
+    cr_assert(strstr(rep, "msgwait(id 1: irecv(type 9))"), "%s", rep);
+    cr_assert(strstr(rep, "gsync (fan-out, waiting for node 0)"), "%s", rep);
+    done(&r);
+}
+
+static void poll_forever(nx_node *me, void *arg) {
+    (void)arg;
+    while (!nx_iprobe(me, 1)) {}
+}
+
+Test(machine_nx, polling_forever_is_a_livelock) {
+    machine_config c = load_delta();
+    sim_config sc = {.livelock_window = 2 * SIM_MS};
+    rig r = make_with(&c, 1, 2, &sc);
+    cr_assert_eq(machine_run(r.m, poll_forever, NULL), SIM_LIVELOCK);
+    cr_assert(strstr(sim_report(r.eng), "iprobe(type 1)"), "%s", sim_report(r.eng));
+    done(&r);
+}
+
+static void bad_recv(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) == 0) nx_csend(me, 1, "0123456789", 10, 1);
+    else {
+        char small[4];
+        nx_crecv(me, 1, small, sizeof small);
+    }
+}
+
+Test(machine_nx, too_small_buffer_aborts_with_a_message) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    cr_assert_eq(machine_run(r.m, bad_recv, NULL), SIM_ABORTED);
+    cr_assert(strstr(sim_report(r.eng), "10 bytes"), "%s", sim_report(r.eng));
+    done(&r);
+}
+
+/* ---- ordering and the stats add up -------------------------------------- */
+
+typedef struct traffic { int k; } traffic;
+
+static void all_to_all(nx_node *me, void *arg) {
+    traffic *t = arg;
+    int p = nx_numnodes(me), r = nx_mynode(me);
+    long *ids = malloc(sizeof(long) * (size_t)p * (size_t)t->k);
+    int n = 0;
+    for (int j = 0; j < t->k; j++)
+        for (int d = 0; d < p; d++) {
+            int v[2] = {r, j};
+            ids[n++] = nx_isendx(me, 2, v, sizeof v, 100 + 37 * (uint64_t)((r + d + j) % 11), d, NX_COPY);
+        }
+    int last[64];
+    for (int s = 0; s < p; s++) last[s] = -1;
+    for (int i = 0; i < p * t->k; i++) {
+        int v[2];
+        nx_crecv(me, 2, v, sizeof v);
+        cr_assert_eq(nx_infonode(me), v[0]);
+        cr_assert_eq(v[1], last[v[0]] + 1, "messages from one node arrive in order");
+        last[v[0]] = v[1];
+    }
+    for (int i = 0; i < n; i++) nx_msgwait(me, ids[i]);
+    free(ids);
+}
+
+Test(machine_nx, all_to_all_in_order_and_bytes_add_up) {
+    machine_config c = load_delta();
+    rig r = make(&c, 4, 8);
+    traffic t = {.k = 3};
+    cr_assert_eq(machine_run(r.m, all_to_all, &t), SIM_DONE, "%s", sim_report(r.eng));
+    uint64_t sent = 0, recv = 0;
+    for (int i = 0; i < 32; i++) {
+        const nx_stats *s = nx_node_stats(machine_node(r.m, i));
+        sent += s->bytes_sent;
+        recv += s->bytes_recv;
+        cr_assert_eq(s->msgs_recv, 32 * 3);
+    }
+    cr_assert_eq(sent, recv);
+    cr_assert_eq(net_stats(machine_net(r.m))->transfers, 32 * 32 * 3);
+    done(&r);
+}
