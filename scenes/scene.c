@@ -37,14 +37,16 @@ int scene_load(const scene_options *o, scene *s, char *err, size_t errlen) {
     }
     bool teapot = !strcmp(o->source, "teapot"), tree = !strcmp(o->source, "tree");
     if (!teapot && !tree) {
-        if (o->size || o->board || o->ground != -1) {
+        /* ground 0 (off) is accepted everywhere: a zeroed options struct
+         * must load any scene. */
+        if (o->size || o->board || o->ground == 1) {
             snprintf(err, errlen, "%s only applies to the teapot and tree generators",
                      o->size ? "--size" : o->board ? "--board" : "--ground");
             return -1;
         }
         return scene_nff_read_file(o->source, o->two_sided, s, err, errlen);
     }
-    if (teapot && o->ground != -1) {
+    if (teapot && o->ground == 1) {
         snprintf(err, errlen, "--ground applies to the tree only (the teapot has --board)");
         return -1;
     }

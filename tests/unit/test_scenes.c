@@ -297,6 +297,13 @@ Test(scenes, bad_sizes_and_options) {
     load_fails(&(scene_options){.source = "tree", .size = -2, .ground = -1}, "tree size -2");
     load_fails(&(scene_options){.source = "tree", .board = true, .ground = -1}, "--board");
     load_fails(&(scene_options){.source = "teapot", .ground = 1}, "--ground");
+    /* A zeroed options struct (ground 0, off) loads every scene. */
+    scene s;
+    char err[256];
+    cr_assert_eq(scene_load(&(scene_options){.source = "teapot", .size = 2}, &s, err, sizeof err), 0, "%s", err);
+    scene_free(&s);
+    cr_assert_eq(scene_load(&(scene_options){.source = "tests/fixtures/tree-s3.nff"}, &s, err, sizeof err), 0, "%s", err);
+    scene_free(&s);
     load_fails(&(scene_options){.source = "tests/fixtures/tree-s3.nff", .size = 3, .ground = -1}, "--size");
     load_fails(&(scene_options){.source = "no/such/file.nff", .ground = -1}, "no/such/file.nff: cannot open");
     load_fails(&(scene_options){.source = NULL, .ground = -1}, "no scene");
