@@ -8,6 +8,7 @@
 static const cli_command commands[] = {
     {"scene",  cmd_scene,  "SCENE [scene options] [--json] [--nff-out F]"},
     {"render", cmd_render, "SCENE [scene options] [--width W --height H] [-o F.exr] [--png F.png] [--json]"},
+    {"net",    cmd_net,    "pingpong [--hops H] [--sizes ...] | exchange --procs P [--mesh RxC]  [--machine F] [--json]"},
 
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];

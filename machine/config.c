@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <ini.h>
 
@@ -400,6 +401,30 @@ int machine_config_load(const char *path, machine_config *cfg,
     int rc = machine_config_parse(buf, path, cfg, err, errlen);
     free(buf);
     return rc;
+}
+
+/* Pick the machine file by the rule in config.h, then load it. */
+int machine_config_find(const char *path, machine_config *cfg, char *err,
+                        size_t errlen) {
+    if (path) return machine_config_load(path, cfg, err, errlen);
+    const char *env = getenv("DELTASIM_MACHINE");
+    if (env && *env) return machine_config_load(env, cfg, err, errlen);
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 64);
+    if (n > 0) {
+        exe[n] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash) {
+            strcpy(slash + 1, "machine/delta.ini");
+            if (access(exe, R_OK) == 0) return machine_config_load(exe, cfg, err, errlen);
+        }
+    }
+    if (access("machine/delta.ini", R_OK) == 0)
+        return machine_config_load("machine/delta.ini", cfg, err, errlen);
+    snprintf(err, errlen, "no machine file: machine/delta.ini is neither next to the "
+             "executable nor under the current directory (give --machine F or set "
+             "DELTASIM_MACHINE)");
+    return -1;
 }
 
 /* Thousandths of a cycle to picoseconds, rounded half up (config.h). */

@@ -93,6 +93,13 @@ int machine_config_load(const char *path, machine_config *cfg,
 int machine_config_parse(const char *text, const char *name,
                          machine_config *cfg, char *err, size_t errlen);
 
+/* Load the machine file a command should use: `path` when given, else
+ * $DELTASIM_MACHINE when set, else machine/delta.ini next to the running
+ * executable, else machine/delta.ini under the current directory. Returns
+ * 0, or -1 with a message in err (FILE:LINE for a bad file). */
+int machine_config_find(const char *path, machine_config *cfg, char *err,
+                        size_t errlen);
+
 /* CPU time of `mc` thousandths of a cycle, in picoseconds, rounded half
  * up: ps = floor((mc * 10^12 + D/2) / D) with D = 1000 * clock_hz, exact
  * integer arithmetic (40 MHz: 25,000 ps a cycle, no rounding ever). */
