@@ -248,7 +248,7 @@ sim_time nx_state_ps_by_label(const nx_node *n, const char *label) {
     return 0;
 }
 
-/* ---- small helpers -------------------------------------------------- */
+/* ---- accessors and shared internals --------------------------------- */
 
 int nx_mynode(const nx_node *n) { return n->rank; }
 int nx_numnodes(const nx_node *n) { return n->m->n; }
