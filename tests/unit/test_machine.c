@@ -1,4 +1,4 @@
-/* test_machine_nx.c: node programs on the simulated machine: NX calls,
+/* test_machine.c: node programs on the simulated machine: NX calls,
  * their software costs, gsync, states, memory and the deadlock report. */
 #include <criterion/criterion.h>
 #include <stdlib.h>
