@@ -10,6 +10,8 @@
 /* (time, seq) order: the engine's only tie rule. */
 static inline bool key_less(const sim_qkey *a, const sim_qkey *b)
 {
+    /* Short-circuit form: measured faster than a branch-free one
+     * (docs/engine.md), since ties are rare and the time test decides. */
     return a->t < b->t || (a->t == b->t && a->seq < b->seq);
 }
 
