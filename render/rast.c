@@ -344,16 +344,30 @@ static void light_tri(const rast_ctx *c, const scene_tri *t, float sign,
     }
 }
 
-/* Fixed-point screen position and depth of a clip-space vertex with
- * w >= near (the same function for clipped and unclipped vertices). */
-static inline void project(const rast_ctx *c, double x, double y, double w,
-                           svert *o) {
-    double inv = 1.0 / w;
-    o->x = (int32_t)fround((x * inv + 1.0) * c->xs);
-    o->y = (int32_t)fround((1.0 - y * inv) * c->ys);
+/* Fixed-point screen position of a clip-space vertex with w >= near (the
+ * same function for clipped and unclipped vertices); 1 / w goes to *inv. */
+static inline void project_xy(const rast_ctx *c, double x, double y, double w,
+                              svert *o, double *inv) {
+    double iw = 1.0 / w;
+    o->x = (int32_t)fround((x * iw + 1.0) * c->xs);
+    o->y = (int32_t)fround((1.0 - y * iw) * c->ys);
+    *inv = iw;
+}
+
+/* Window depth far / (far - near) (1 - near / w) as a uint32 fixed-point
+ * value (0: near plane, 2^32 - 1: far plane), from inv = 1 / w. */
+static inline uint32_t depth_of(const rast_ctx *c, double inv) {
     double d = c->dscale * (1.0 - c->near * inv);
     int64_t z = fround(d * 4294967295.0);
-    o->z = (uint32_t)(z < 0 ? 0 : z > 0xffffffffll ? 0xffffffffll : z);
+    return (uint32_t)(z < 0 ? 0 : z > 0xffffffffll ? 0xffffffffll : z);
+}
+
+/* Position and depth of a clip-space vertex with w >= near. */
+static inline void project(const rast_ctx *c, double x, double y, double w,
+                           svert *o) {
+    double inv;
+    project_xy(c, x, y, w, o, &inv);
+    o->z = depth_of(c, inv);
 }
 
 /* Sample-centre bounding box of an oriented triangle, cut to the target;
@@ -764,7 +778,8 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n,
             continue;
         }
         svert v[3];
-        for (int k = 0; k < 3; k++) project(c, cx[k], cy[k], cw[k], &v[k]);
+        double inv[3];
+        for (int k = 0; k < 3; k++) project_xy(c, cx[k], cy[k], cw[k], &v[k], &inv[k]);
         int64_t a2 = area2_of(&v[0], &v[1], &v[2]);
         if (a2 == 0) {
             cnt->tris_rejected++;
@@ -787,6 +802,9 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n,
             cnt->tris_rejected++;
             continue;
         }
+        v[0].z = depth_of(c, inv[0]);
+        v[1].z = depth_of(c, inv[swapped ? 2 : 1]);
+        v[2].z = depth_of(c, inv[swapped ? 1 : 2]);
         float col[3][3];
         light_tri(c, st, front ? 1.0f : -1.0f, col);
         cnt->verts_lit += 3;

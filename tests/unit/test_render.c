@@ -438,6 +438,11 @@ Test(render, shuffled_order_gives_identical_frame) {
     cr_assert_eq(c1.pix_tested, c2.pix_tested);
     cr_assert_eq(c1.tris_setup, c2.tris_setup);
     cr_assert_eq(c1.spans, c2.spans);
+    /* nothing is clipped here: every triangle is culled, rejected or set up */
+    cr_assert_eq(c1.tris_clipped, 0);
+    cr_assert_eq(c1.tris_in, c1.tris_culled + c1.tris_rejected + c1.tris_setup);
+    cr_assert_eq(c1.verts_lit, 3 * c1.tris_setup);
+    cr_assert_eq(c1.light_apps, 2 * c1.verts_lit);
     free(perm);
     rast_frame_free(&ref);
     rast_frame_free(&f);
