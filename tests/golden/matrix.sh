@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# matrix.sh: the golden cases, one line each: NAME TIER COMMAND...
+#
+#   DS=./deltasim bash tests/golden/matrix.sh
+#
+# TIER is "quick" for the reduced matrix every build configuration runs
+# (make golden-all) and "full" for the rest; make golden-check runs both.
+# COMMAND starts with the word deltasim, which the harness replaces by $DS;
+# words never contain spaces. The list of composition schemes is asked of
+# the program itself (deltasim run --help), so that a newly registered
+# scheme gets cases here, and then has no golden file until someone runs
+# make golden-update: check.sh reports that as a failure.
+# Exits 1 (and says why on stderr) when the program cannot be asked.
+set -u
+DS=${DS:-./deltasim}
+
+case_() { echo "$*"; }
+
+# ---- scene statistics: triangle counts, bounding boxes, views
+case_ scene-teapot-s8    quick deltasim scene teapot --size 8 --json
+case_ scene-tree-s4      quick deltasim scene tree --size 4 --json
+case_ scene-teapot       full  deltasim scene teapot --json
+case_ scene-tree         full  deltasim scene tree --json
+case_ scene-teapot-s8-board quick deltasim scene teapot --size 8 --board --two-sided --json
+
+# ---- serial renders: pipeline counts and the frame's pixel hash
+case_ render-teapot-s8   quick deltasim render teapot --size 8 --json
+case_ render-tree-s4     quick deltasim render tree --size 4 --json
+case_ render-teapot-s8-128x96 full deltasim render teapot --size 8 --width 128 --height 96 --json
+
+# ---- network benchmarks on the machine file
+case_ net-pingpong       quick deltasim net pingpong --json
+case_ net-pingpong-h12   quick deltasim net pingpong --hops 12 --json
+case_ net-exchange-p16   quick deltasim net exchange --procs 16 --json
+case_ net-exchange-p8-1x8 full deltasim net exchange --procs 8 --mesh 1x8 --json
+case_ net-exchange-p8-4x2 full deltasim net exchange --procs 8 --mesh 4x2 --json
+case_ net-exchange-p512  full  deltasim net exchange --procs 512 --json

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# run_case.sh: runs one golden case and reduces its output to "key value"
+# lines, the form its case file stores.
+#
+#   bash tests/golden/run_case.sh WORKDIR NAME TIER deltasim ARGS...
+#
+# The word deltasim is replaced by $DS; $GOLDEN_EXTRA (words) is appended
+# to the command line (the sensitivity test passes --machine F that way).
+# A word containing @TMP@ names a file in a private temporary directory;
+# for each such .exr file the command wrote, a line "image.NAME HASH" is
+# added: a hash of the decoded pixels (tests/golden/imghash.c, $IMGHASH),
+# never of the compressed bytes. Writes WORKDIR/NAME.out (the reduced
+# output, sorted as printed), NAME.err (stderr), NAME.rc (exit status, or
+# 3 when the output is not JSON) and NAME.ms (host milliseconds, for the
+# timing table only: never compared).
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+work=$1 name=$2; shift 3
+DS=${DS:-./deltasim}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+args=()
+for w in "$@" ${GOLDEN_EXTRA:-}; do
+    if [ "$w" = deltasim ] && [ ${#args[@]} -eq 0 ]; then w=$DS; fi
+    args+=("${w//@TMP@/$tmp}")
+done
+
+t0=$(date +%s%N)
+timeout "${GOLDEN_TIMEOUT:-300}" "${args[@]}" >"$tmp/stdout" 2>"$work/$name.err"
+rc=$?
+t1=$(date +%s%N)
+echo $(( (t1 - t0) / 1000000 )) >"$work/$name.ms"
+
+if [ "$rc" -eq 0 ]; then
+    # flatten, then drop the host-dependent keys listed in filter
+    if awk -f "$here/jflat.awk" "$tmp/stdout" >"$tmp/flat" 2>>"$work/$name.err"; then
+        awk 'FNR == NR { if ($0 !~ /^#/ && NF) drop[++n] = $1; next }
+             { for (i = 1; i <= n; i++) if ($1 ~ drop[i]) next; print }' \
+            "$here/filter" "$tmp/flat" >"$work/$name.out"
+    else
+        rc=3
+    fi
+    for w in "$@"; do
+        case $w in
+        *@TMP@*.exr)
+            f=${w//@TMP@/$tmp}
+            h=$("${IMGHASH:-imghash-missing}" "$f" 2>>"$work/$name.err") || { rc=4; continue; }
+            echo "image.$(basename "$f" .exr) $h" >>"$work/$name.out"
+            ;;
+        esac
+    done
+fi
+echo "$rc" >"$work/$name.rc"
