@@ -56,21 +56,25 @@ if [ ! -x "$DS" ]; then
     fail golden "no program at $DS (build it first: make)"
     exit 1
 fi
-if [ -z "$IMGHASH" ]; then
-    # the decoded-image hasher is built next to the program when the
-    # Makefile's golden targets built it; without it, run cases that write
-    # an image fail rather than silently skipping the pixels
-    for c in "$(dirname "$DS")/imghash" "$(dirname "$DS")/build/gccO2-asm/imghash"; do
-        [ -x "$c" ] && { IMGHASH=$(cd "$(dirname "$c")" && pwd)/imghash; break; }
-    done
-fi
-
 if ! bash "$here/matrix.sh" >"$work/matrix" 2>"$work/matrix.err"; then
     fail golden-matrix "matrix.sh failed: $(head -c 300 "$work/matrix.err")"
     exit 1
 fi
 if [ "$tier" = quick ]; then
     awk '$2 == "quick"' "$work/matrix" >"$work/m" && mv "$work/m" "$work/matrix"
+fi
+# Cases that write an EXR need the decoder of imghash.c; built here once
+# from the sources (a second or two) unless $IMGHASH names one.
+if [ -z "$IMGHASH" ] && grep -q '@TMP@[^ ]*\.exr' "$work/matrix"; then
+    IMGHASH=$work/imghash
+    # shellcheck disable=SC2046
+    if ! ${CC:-cc} -std=c11 -D_GNU_SOURCE -O1 -ffp-contract=off -I. \
+           $(pkg-config --cflags OpenEXR libpng) tests/golden/imghash.c \
+           render/image_io.c render/frame.c -o "$IMGHASH" \
+           $(pkg-config --libs libpng) -lOpenEXRCore -lm 2>"$work/imghash.err"; then
+        fail golden-imghash "cannot build tests/golden/imghash.c: $(head -c 300 "$work/imghash.err")"
+        exit 1
+    fi
 fi
 
 # run_all MATRIX OUTDIR: every case of MATRIX, $jobs at a time

@@ -23,9 +23,10 @@ case_ scene-teapot       full  deltasim scene teapot --json
 case_ scene-tree         full  deltasim scene tree --json
 case_ scene-teapot-s8-board quick deltasim scene teapot --size 8 --board --two-sided --json
 
-# ---- serial renders: pipeline counts and the frame's pixel hash
-case_ render-teapot-s8   quick deltasim render teapot --size 8 --json
-case_ render-tree-s4     quick deltasim render tree --size 4 --json
+# ---- serial renders: pipeline counts, the frame's hash and the decoded
+#      pixels of the EXR it writes (@TMP@: see run_case.sh)
+case_ render-teapot-s8   quick deltasim render teapot --size 8 -o @TMP@/frame.exr --json
+case_ render-tree-s4     quick deltasim render tree --size 4 -o @TMP@/frame.exr --json
 case_ render-teapot-s8-128x96 full deltasim render teapot --size 8 --width 128 --height 96 --json
 
 # ---- network benchmarks on the machine file
