@@ -87,7 +87,7 @@ void sim_stack_free(sim_stack *s)
 #if !SIM_CTX_ASAN
 static struct sigaction previous_action;
 
-/* Async-signal-safe output helpers. */
+/* Async-signal-safe output: write(2) only. */
 static void put(const char *s)
 {
     size_t n = strlen(s);
