@@ -148,5 +148,24 @@ fuzz:
 	build/fuzz/fuzz_nff -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
 	    -rss_limit_mb=2048 build/fuzz/corpus
 
+# ---------------------------------------------------------------- golden outputs
+# tests/golden/README.md. golden-check reruns every case and shows what
+# moved; golden-update rewrites the case files (only after a new line in
+# tests/golden/CHANGES); golden-all builds gcc and clang at -O0 and -O2 and
+# the ucontext back end and checks they agree bit for bit; golden-sensitivity
+# checks that every _cycles key of machine/delta.ini moves some case.
+.PHONY: golden-sensitivity
+golden-check: all
+	@bash tests/golden/check.sh
+
+golden-update: all
+	@bash tests/golden/check.sh --update
+
+golden-all:
+	@bash tests/golden/all.sh
+
+golden-sensitivity: all
+	@bash tests/golden/check.sh --sensitivity
+
 clean:
 	rm -rf build deltasim

@@ -2,9 +2,11 @@
 # check.sh: the golden outputs. Reruns every case of matrix.sh and compares
 # its deterministic numbers with the case file cases/NAME.tesh.
 #
-#   bash tests/golden/check.sh [--quick] [--out DIR] [--jobs N]
-#       check (make golden-check; tests/run-suite.sh runs it in make test)
-#   bash tests/golden/check.sh --update
+#   bash tests/golden/check.sh [--quick] [--only REGEX] [--out DIR] [--jobs N]
+#       check (make golden-check; tests/run-suite.sh runs it in make test);
+#       --quick: the reduced matrix; --only: the cases whose names match;
+#       --out: keep each case's reduced output there as NAME.out
+#   bash tests/golden/check.sh --update [--only REGEX]
 #       rewrite every case file (make golden-update); refuses unless CHANGES
 #       has gained a line since the last update
 #   bash tests/golden/check.sh --sensitivity
@@ -29,13 +31,14 @@ cases=$GOLDEN_DIR/cases
 export DELTASIM_MACHINE=$top/machine/delta.ini
 export IMGHASH=${IMGHASH:-}
 
-mode=check tier=all out= jobs=${GOLDEN_JOBS:-2}
+mode=check tier=all out= only= jobs=${GOLDEN_JOBS:-2}
 while [ $# -gt 0 ]; do
     case $1 in
     --quick) tier=quick ;;
     --update) mode=update ;;
     --sensitivity) mode=sensitivity; tier=quick ;;
     --out) out=$2; shift ;;
+    --only) only=$2; shift ;;
     --jobs) jobs=$2; shift ;;
     *) echo "check.sh: unknown option '$1'" >&2; exit 2 ;;
     esac
@@ -60,8 +63,13 @@ if ! bash "$here/matrix.sh" >"$work/matrix" 2>"$work/matrix.err"; then
     fail golden-matrix "matrix.sh failed: $(head -c 300 "$work/matrix.err")"
     exit 1
 fi
+cp "$work/matrix" "$work/matrix.all"
 if [ "$tier" = quick ]; then
     awk '$2 == "quick"' "$work/matrix" >"$work/m" && mv "$work/m" "$work/matrix"
+fi
+if [ -n "$only" ]; then
+    awk -v re="$only" '$1 ~ re' "$work/matrix" >"$work/m" && mv "$work/m" "$work/matrix"
+    [ -s "$work/matrix" ] || { fail golden "no case matches --only '$only'"; exit 1; }
 fi
 # Cases that write an EXR need the decoder of imghash.c; built here once
 # from the sources (a second or two) unless $IMGHASH names one.
@@ -137,9 +145,9 @@ if [ "$mode" = update ]; then
         echo "updated $name"
     done <"$work/matrix"
     for f in "$cases"/*.tesh; do
-        [ -f "$f" ] || continue
+        [ -f "$f" ] && [ -z "$only" ] || continue
         n=$(basename "$f" .tesh)
-        awk -v n="$n" '$1 == n { found = 1 } END { exit !found }' "$work/matrix" ||
+        awk -v n="$n" '$1 == n { found = 1 } END { exit !found }' "$work/matrix.all" ||
             { rm -f "$f"; echo "removed $n (no longer in matrix.sh)"; moved=$((moved + 1)); }
     done
     echo "changes_lines $have" >"$stamp.tmp" && mv "$stamp.tmp" "$stamp"
@@ -170,14 +178,12 @@ if [ "$mode" = check ]; then
             status=1
         fi
     done <"$work/matrix"
-    if [ "$tier" = all ]; then
-        for f in "$cases"/*.tesh; do
-            [ -f "$f" ] || continue
-            n=$(basename "$f" .tesh)
-            awk -v n="$n" '$1 == n { found = 1 } END { exit !found }' "$work/matrix" ||
-                { fail "$n" "stale case file: not in matrix.sh (make golden-update removes it)"; status=1; }
-        done
-    fi
+    for f in "$cases"/*.tesh; do
+        [ -f "$f" ] || continue
+        n=$(basename "$f" .tesh)
+        awk -v n="$n" '$1 == n { found = 1 } END { exit !found }' "$work/matrix.all" ||
+            { fail "$n" "stale case file: not in matrix.sh (make golden-update removes it)"; status=1; }
+    done
     exit $status
 fi
 
