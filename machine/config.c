@@ -427,6 +427,33 @@ int machine_config_find(const char *path, machine_config *cfg, char *err,
     return -1;
 }
 
+/* The i-th key of kind K_CYCLES in the table, or NULL past the last. */
+static const key_def *cycles_key(int i) {
+    for (size_t k = 0; k < NKEYS; k++)
+        if (keys[k].kind == K_CYCLES && i-- == 0) return &keys[k];
+    return NULL;
+}
+
+/* Name of the i-th `_cycles` key (config.h), or NULL past the last. */
+const char *machine_cycles_key_name(int i) {
+    const key_def *d = cycles_key(i);
+    return d ? d->key : NULL;
+}
+
+/* Section of the i-th `_cycles` key (config.h), or NULL past the last. */
+const char *machine_cycles_key_section(int i) {
+    const key_def *d = cycles_key(i);
+    return d ? d->section : NULL;
+}
+
+/* The field a `_cycles` key sets (config.h), or NULL for another name. */
+machine_mcycles *machine_cycles_field(machine_config *cfg, const char *key) {
+    const key_def *d;
+    for (int i = 0; (d = cycles_key(i)); i++)
+        if (!strcmp(d->key, key)) return (machine_mcycles *)((char *)cfg + d->offset);
+    return NULL;
+}
+
 /* Thousandths of a cycle to picoseconds, rounded half up (config.h). */
 sim_time machine_mcycles_to_ps(const machine_config *cfg, uint64_t mc) {
     unsigned __int128 d = (unsigned __int128)cfg->cpu.clock_hz * MACHINE_MCYCLES_PER_CYCLE;

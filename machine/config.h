@@ -100,6 +100,14 @@ int machine_config_parse(const char *text, const char *name,
 int machine_config_find(const char *path, machine_config *cfg, char *err,
                         size_t errlen);
 
+/* The `_cycles` keys, in the order of the file format: name and section
+ * of the i-th (NULL past the last), and the field a key sets in cfg (NULL
+ * when `key` is not a `_cycles` key). Calibration and the golden-output
+ * checks enumerate the costs through these. */
+const char *machine_cycles_key_name(int i);
+const char *machine_cycles_key_section(int i);
+machine_mcycles *machine_cycles_field(machine_config *cfg, const char *key);
+
 /* CPU time of `mc` thousandths of a cycle, in picoseconds, rounded half
  * up: ps = floor((mc * 10^12 + D/2) / D) with D = 1000 * clock_hz, exact
  * integer arithmetic (40 MHz: 25,000 ps a cycle, no rounding ever). */

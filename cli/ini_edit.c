@@ -1,0 +1,146 @@
+/* ini_edit.c: in-place rewriting of machine-file values (ini_edit.h). */
+#include <errno.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/ini_edit.h"
+
+/* Read a whole file into a NUL-terminated buffer; NULL on failure. */
+static char *slurp(const char *path, size_t *len) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 14, n = 0, k;
+    char *buf = malloc(cap);
+    while (buf && (k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
+        n += k;
+        if (n + 1 == cap) {
+            char *nb = realloc(buf, cap *= 2);
+            if (!nb) { free(buf); buf = NULL; }
+            buf = nb;
+        }
+    }
+    if (ferror(f)) { free(buf); buf = NULL; }
+    fclose(f);
+    if (buf) buf[n] = '\0';
+    *len = n;
+    return buf;
+}
+
+/* If line (of length len) is "key = value" for `key`, return the offset of
+ * the value, else -1. Leading blanks and blanks around '=' are allowed. */
+static long value_offset(const char *line, size_t len, const char *key) {
+    size_t i = 0, kl = strlen(key);
+    while (i < len && (line[i] == ' ' || line[i] == '\t')) i++;
+    if (len - i < kl || memcmp(line + i, key, kl)) return -1;
+    i += kl;
+    while (i < len && (line[i] == ' ' || line[i] == '\t')) i++;
+    if (i >= len || line[i] != '=') return -1;
+    i++;
+    while (i < len && (line[i] == ' ' || line[i] == '\t')) i++;
+    return (long)i;
+}
+
+/* Write the commented block, each line prefixed with "; ". */
+static void put_block(FILE *out, const char *block) {
+    fputs(INI_BLOCK_BEGIN "\n", out);
+    const char *p = block;
+    while (*p) {
+        const char *e = strchr(p, '\n');
+        size_t n = e ? (size_t)(e - p) : strlen(p);
+        fputs(n ? "; " : ";", out);
+        fwrite(p, 1, n, out);
+        fputc('\n', out);
+        p += n + (e ? 1 : 0);
+    }
+    fputs(INI_BLOCK_END "\n", out);
+}
+
+/* Rewrite the file (see ini_edit.h). */
+int ini_edit(const char *path, const char *const *key, const char *const *value,
+             int n, const char *block, char *err, size_t errlen) {
+    size_t len;
+    char *text = slurp(path, &len);
+    if (!text) {
+        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+        return -1;
+    }
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *out = fopen(tmp, "wb");
+    if (!out) {
+        snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
+        free(text);
+        return -1;
+    }
+    int *seen = calloc((size_t)(n > 0 ? n : 1), sizeof *seen);
+    bool in_block = false, block_done = false;
+    const char *p = text;
+    while (*p) {
+        const char *e = strchr(p, '\n');
+        size_t ll = e ? (size_t)(e - p) : strlen(p);
+        bool is_begin = ll == strlen(INI_BLOCK_BEGIN) && !memcmp(p, INI_BLOCK_BEGIN, ll);
+        bool is_end = ll == strlen(INI_BLOCK_END) && !memcmp(p, INI_BLOCK_END, ll);
+        if (block && is_begin) {
+            in_block = true;
+        } else if (in_block) {
+            if (is_end) {
+                in_block = false;
+                put_block(out, block);
+                block_done = true;
+            }
+        } else {
+            int hit = -1;
+            long off = -1;
+            if (ll && p[0] != ';' && p[0] != '#')
+                for (int i = 0; i < n && hit < 0; i++)
+                    if ((off = value_offset(p, ll, key[i])) >= 0) hit = i;
+            if (hit >= 0) {
+                seen[hit]++;
+                fwrite(p, 1, (size_t)off, out);
+                fputs(value[hit], out);
+                fputc('\n', out);
+            } else {
+                fwrite(p, 1, ll, out);
+                fputc('\n', out);
+            }
+        }
+        p += ll + (e ? 1 : 0);
+    }
+    if (block && !block_done) {
+        if (in_block) {
+            snprintf(err, errlen, "%s: calibration block has no end marker '%s'",
+                     path, INI_BLOCK_END);
+            goto fail;
+        }
+        fputc('\n', out);
+        put_block(out, block);
+    }
+    for (int i = 0; i < n; i++)
+        if (seen[i] != 1) {
+            snprintf(err, errlen, "%s: key %s found %d times (expected once)", path,
+                     key[i], seen[i]);
+            goto fail;
+        }
+    if (fclose(out)) {
+        out = NULL;
+        snprintf(err, errlen, "%s: write failed: %s", tmp, strerror(errno));
+        goto fail;
+    }
+    out = NULL;
+    if (rename(tmp, path)) {
+        snprintf(err, errlen, "%s: cannot replace: %s", path, strerror(errno));
+        goto fail;
+    }
+    free(seen);
+    free(text);
+    return 0;
+fail:
+    if (out) fclose(out);
+    unlink(tmp);
+    free(seen);
+    free(text);
+    return -1;
+}
