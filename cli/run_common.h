@@ -1,0 +1,32 @@
+/* run_common.h: what `deltasim run` and `deltasim sweep` share: the
+ * options of a simulated frame besides the scene's (machine file, image
+ * size, scheme parameters), their parsing, and one frame run. */
+#ifndef CLI_RUN_COMMON_H
+#define CLI_RUN_COMMON_H
+
+#include <stdbool.h>
+
+#include "compose/compose.h"
+#include "machine/config.h"
+
+typedef struct cli_frame_opts {
+    const char *machine;     /* --machine F; NULL: the default file         */
+    int width, height;       /* --width W --height H; 0: the view's         */
+    comp_options opt;        /* --buffer-pixels N --max-pending N           */
+} cli_frame_opts;
+
+extern const char cli_frame_usage[];
+
+/* Recognize one frame option at argv[*i], as cli_scene_option does:
+ * 1 (consumed, *i advanced), 0 (not one), -1 (bad value, message printed). */
+int cli_frame_option(cli_frame_opts *o, int argc, char **argv, int *i);
+
+/* Image size from the options and the scene's view (one side given keeps
+ * the aspect ratio). */
+void cli_frame_size(const cli_frame_opts *o, const scene *s, int *w, int *h);
+
+/* Host seconds on a monotonic clock and the peak resident set in MB. */
+double cli_host_seconds(void);
+double cli_peak_rss_mb(void);
+
+#endif

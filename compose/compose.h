@@ -1,0 +1,113 @@
+/* compose.h: one simulated frame of sort-last rendering with a named
+ * composition scheme (docs/compose.md).
+ *
+ * comp_run() deals the scene's triangles to the P = rows x cols nodes of a
+ * simulated machine, runs the scheme's node program on every node (each
+ * node really renders its triangles with render/ and really forwards and
+ * Z-merges pixels through machine/'s NX calls), and returns the per-node
+ * time breakdown, the message totals and, on request, the composited
+ * image gathered from the nodes' regions after the timed frame (on the
+ * host, at no simulated cost).
+ *
+ * Everything a node computes is counted (comp_counts) and charged to its
+ * clock from the machine file's [costs] (compose/costs.h).
+ */
+#ifndef COMPOSE_H
+#define COMPOSE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "machine/config.h"
+#include "render/rast.h"
+#include "scenes/scene.h"
+#include "sim/sim.h"
+
+/* What a node did: the rasterizer's counts plus the composition's own. */
+typedef struct comp_counts {
+    rast_counts r;
+    uint64_t pix_packed;    /* records put into a message buffer outside
+                               rasterization (frame scans, re-packing)    */
+    uint64_t msgs_handled;  /* messages a composition loop sent or took   */
+    uint64_t polls;         /* between-triangle message checks (DPFS)     */
+} comp_counts;
+
+/* Scheme parameters; 0 means the documented default. */
+typedef struct comp_options {
+    int buffer_pixels;   /* DPFS family: records per A/B buffer (512)     */
+    int max_pending;     /* DPFS family: sends in flight before waiting
+                            for the oldest (8)                            */
+} comp_options;
+
+#define COMP_DEFAULT_BUFFER_PIXELS 512
+#define COMP_DEFAULT_MAX_PENDING 8
+
+/* What to run. */
+typedef struct comp_config {
+    const scene *s;
+    const machine_config *mc;
+    int rows, cols;          /* the partition (machine_choose_shape)       */
+    const char *scheme;      /* a registered name (comp_scheme_find)       */
+    int deal;                /* dealing granularity g; 0 = default         */
+    int width, height;       /* image size; 0, 0 = the scene's view        */
+    comp_options opt;
+    bool want_image;         /* gather the final image into comp_run's image */
+} comp_config;
+
+/* One node's share of the frame. */
+typedef struct comp_node_result {
+    sim_time render_ps, compose_ps, idle_ps, finish_ps;
+    uint64_t msgs_sent, bytes_sent, msgs_recv, bytes_recv;
+    uint64_t mem_peak;
+    size_t ntris;
+    comp_counts counts;
+} comp_node_result;
+
+typedef struct comp_result {
+    int procs, rows, cols;
+    size_t ntris;
+    sim_time frame_ps;          /* the slowest node's finish time          */
+    int slowest;                /* that node (lowest rank on a tie)        */
+    sim_time render_ps, compose_ps, idle_ps;   /* the slowest node's      */
+    sim_time render_max_ps, compose_max_ps;
+    double render_mean_ps, compose_mean_ps;
+    uint64_t messages, bytes;   /* user messages and simulated bytes sent  */
+    uint64_t events;            /* engine events executed                  */
+    comp_counts total;          /* summed over the nodes                   */
+    bool fits;
+    char does_not_fit[256];     /* machine_fit_report's sentence, or ""    */
+    comp_node_result *nodes;    /* procs entries                           */
+} comp_result;
+
+/* Status of comp_run. */
+enum { COMP_OK = 0, COMP_BAD_INPUT = -1, COMP_FAILED = -2 };
+
+/* Run one frame. Returns COMP_OK (also when the run does not fit in
+ * memory: res->fits tells), COMP_BAD_INPUT with a message in err (unknown
+ * scheme, a shape the scheme cannot use, an image too small for the mesh,
+ * a bad view), or COMP_FAILED with the engine's report in err (deadlock,
+ * abort, out of host memory). With cfg->want_image, *image receives the
+ * composited full frame (free it with rast_frame_free). res is filled on
+ * COMP_OK only; free it with comp_result_free. */
+int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image,
+             char *err, size_t errlen);
+void comp_result_free(comp_result *res);
+
+/* Simulated compute of counts c in thousandths of a cycle (costs.c). */
+uint64_t comp_cost_mcycles(const machine_config *mc, const comp_counts *c);
+
+/* The registered schemes (registry.c). */
+typedef struct comp_scheme comp_scheme;
+const comp_scheme *comp_scheme_find(const char *name);
+int comp_scheme_count(void);
+const char *comp_scheme_name(int i);
+const char *comp_scheme_summary(int i);
+/* "dpf, dpfl, ..." into buf. */
+void comp_scheme_list(char *buf, size_t len);
+/* Whether scheme `name` accepts a rows x cols partition; a reason in err
+ * when it does not (or when the name is unknown). */
+bool comp_scheme_accepts(const char *name, int rows, int cols, char *err,
+                         size_t errlen);
+
+#endif

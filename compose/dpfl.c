@@ -1,0 +1,18 @@
+/* dpfl.c: DPFL, DPF with interleaved scanlines in both phases: scanline y
+ * goes first to column y mod C of the sender's row, then to row
+ * (y div C) mod R of that column. The node program is DPF's (dpf.c).
+ */
+#include "compose/scheme.h"
+
+/* Interleaved scanlines (regions.c). */
+static int dpfl_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
+    return comp_map_lines(sh, final, err, n);
+}
+
+const comp_scheme comp_scheme_dpfl = {
+    .name = "dpfl",
+    .summary = "DPF with interleaved scanlines in both phases",
+    .check = NULL,
+    .regions = dpfl_regions,
+    .node = comp_dpf_node,
+};

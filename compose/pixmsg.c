@@ -1,0 +1,100 @@
+/* pixmsg.c: pixel messages.
+ *
+ * A message's host payload is an array of rast_pixel records (16 bytes on
+ * the host); its simulated size is n * [pixels] record_bytes from the
+ * machine file and nothing else: the type says what it is (phase, stage,
+ * last of a phase), NX's envelope says who sent it. Sends are asynchronous
+ * (isend) and hand the payload over (NX_GIVE); the node memory a send
+ * buffer occupies stays declared until the send completes. Received
+ * payloads are declared while the node holds them.
+ */
+#include <stdlib.h>
+
+#include "compose/scheme.h"
+
+/* Simulated bytes of n records. */
+uint64_t comp_pixel_bytes(const comp_node *cn, size_t n) {
+    return (uint64_t)n * cn->sh->mc->pix.record_bytes;
+}
+
+/* Wait for the oldest send in flight and release its memory. */
+static void wait_oldest(comp_node *cn) {
+    comp_pending *p = &cn->pend[cn->pend_head];
+    nx_msgwait(cn->nx, p->id);
+    if (p->mem) nx_mem_release(cn->nx, p->mem);
+    cn->pend_head = (cn->pend_head + 1) % cn->pend_cap;
+    cn->npend--;
+}
+
+/* Append a send to the FIFO (a ring that doubles when full). */
+static void push_pending(comp_node *cn, long id, uint64_t mem) {
+    if (cn->npend == cn->pend_cap) {
+        size_t cap = cn->pend_cap ? 2 * cn->pend_cap : 16;
+        comp_pending *q = malloc(cap * sizeof *q);
+        if (!q) comp_fail(cn, "out of host memory for the send queue");
+        for (size_t i = 0; i < cn->npend; i++)
+            q[i] = cn->pend[(cn->pend_head + i) % cn->pend_cap];
+        free(cn->pend);
+        cn->pend = q;
+        cn->pend_cap = cap;
+        cn->pend_head = 0;
+    }
+    cn->pend[(cn->pend_head + cn->npend) % cn->pend_cap] = (comp_pending){id, mem};
+    cn->npend++;
+}
+
+/* See scheme.h. */
+void comp_send(comp_node *cn, long type, int dest, rast_pixel *px, size_t n,
+               uint64_t mem, size_t max_pending) {
+    cn->cnt.msgs_handled++;
+    comp_charge(cn);
+    if (!n) {
+        free(px);
+        px = NULL;
+    }
+    long id = nx_isendx(cn->nx, type, px, n * sizeof *px, comp_pixel_bytes(cn, n), dest,
+                        NX_GIVE);
+    push_pending(cn, id, mem);
+    while (max_pending && cn->npend > max_pending) wait_oldest(cn);
+}
+
+/* See scheme.h. */
+void comp_send_buf(comp_node *cn, long type, int dest, rast_pixbuf *b, uint64_t mem,
+                   size_t max_pending) {
+    rast_pixel *px = b->px;
+    size_t n = b->n;
+    rast_pixbuf_init(b);
+    comp_send(cn, type, dest, px, n, mem, max_pending);
+}
+
+/* See scheme.h. */
+void comp_wait_sends(comp_node *cn) {
+    while (cn->npend) wait_oldest(cn);
+}
+
+/* See scheme.h. */
+rast_pixel *comp_recv(comp_node *cn, long type, size_t *n, long *type_out, int *src) {
+    size_t host = 0;
+    rast_pixel *px = nx_crecv_take(cn->nx, type, &host);
+    if (host % sizeof *px) comp_fail(cn, "a pixel message of a partial record");
+    *n = host / sizeof *px;
+    if (type_out) *type_out = nx_infotype(cn->nx);
+    if (src) *src = nx_infonode(cn->nx);
+    nx_mem_charge(cn->nx, comp_pixel_bytes(cn, *n), "received pixels");
+    cn->cnt.msgs_handled++;
+    comp_charge(cn);
+    return px;
+}
+
+/* Free a received payload and release its node memory. */
+void comp_recv_done(comp_node *cn, rast_pixel *px, size_t n) {
+    nx_mem_release(cn->nx, comp_pixel_bytes(cn, n));
+    free(px);
+}
+
+/* See scheme.h. */
+void comp_merge(comp_node *cn, rast_frame *f, const rast_pixel *px, size_t n) {
+    if (!n) return;
+    if (rast_merge(f, px, n, &cn->cnt.r)) comp_fail(cn, "a merged pixel lies outside the region");
+    comp_charge(cn);
+}

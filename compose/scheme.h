@@ -1,0 +1,155 @@
+/* scheme.h: what a composition scheme is and what the framework gives it
+ * (docs/compose.md, "Adding a scheme").
+ *
+ * A scheme is a row of the table in registry.c: a name, a shape check, a
+ * final region map (who owns each pixel at the end of the frame) and a
+ * node program. The framework (frame.c) prepares the shared read-only
+ * rasterizer context, deals the triangles, builds the machine, runs the
+ * node programs, gathers the image from each node's `region` frame by the
+ * final map, and collects the results. The shared parts live here once:
+ * region maps and frames (regions.c), the fast frame scan (scan.c), pixel
+ * messages with their memory and pending sends (pixmsg.c), the cost
+ * charging (costs.c).
+ */
+#ifndef COMPOSE_SCHEME_H
+#define COMPOSE_SCHEME_H
+
+#include "compose/compose.h"
+#include "machine/nx.h"
+
+typedef struct comp_shared comp_shared;
+typedef struct comp_node comp_node;
+
+struct comp_scheme {
+    const char *name;
+    const char *summary;
+    /* Whether the scheme runs on rows x cols; 0, or -1 with a reason. NULL:
+     * any shape. */
+    int (*check)(int rows, int cols, char *err, size_t errlen);
+    /* Build the final owner map (owner = rank = row * cols + col) into
+     * *final; 0, or -1 with a reason (e.g. an image too small). */
+    int (*regions)(const comp_shared *sh, rast_regions *final, char *err,
+                   size_t errlen);
+    /* The node program: render cn->tris, compose, leave the node's final
+     * pixels in cn->region. */
+    void (*node)(comp_node *cn);
+};
+
+/* What every node of a frame shares (read-only in node programs, except
+ * the scratch frame). */
+struct comp_shared {
+    const scene *s;
+    const rast_ctx *ctx;
+    const machine_config *mc;
+    const comp_scheme *scheme;
+    int rows, cols, procs, width, height;
+    comp_options opt;           /* defaults filled in                      */
+    rast_regions final;         /* owner (rank) of every pixel             */
+    rast_regions phase1;        /* owner's column: first-phase partner     */
+    rast_regions phase2;        /* owner's row: second-phase partner       */
+    /* One full host frame, always left clear, lent to a node for a stretch
+     * of work that does not yield (render, then scan and pack). */
+    rast_frame scratch;
+    bool scratch_busy;
+    comp_node *nodes;
+};
+
+/* A send in flight: its id and the node memory it holds until done. */
+typedef struct comp_pending {
+    long id;
+    uint64_t mem;
+} comp_pending;
+
+struct comp_node {
+    comp_shared *sh;
+    nx_node *nx;
+    int rank, row, col;
+    uint32_t *tris;
+    size_t ntris;
+    comp_counts cnt;            /* cumulative                              */
+    uint64_t charged_mc;        /* mcycles of cnt already charged          */
+    rast_frame region;          /* holds the node's final region           */
+    comp_pending *pend;         /* FIFO of sends in flight                 */
+    size_t npend, pend_head, pend_cap;
+};
+
+/* State labels (static strings: nx_set_state keeps the pointer). */
+extern const char COMP_STATE_RENDER[];
+extern const char COMP_STATE_COMPOSE[];
+
+/* ---- costs.c ------------------------------------------------------------ */
+/* Charge the node for whatever cnt gained since the last call. */
+void comp_charge(comp_node *cn);
+
+/* ---- regions.c ---------------------------------------------------------- */
+/* Final maps. Blocks: R bands of rows by C strips of columns (cuts at
+ * floor(i n / k)), owner = band * C + strip. Lines: row y belongs to rank
+ * ((y / C) mod R) * C + y mod C. Column-banded lines: row y to column
+ * y mod C; the rows of column c cut into R near-equal contiguous bands in y
+ * order. 0, or -1 with a reason. */
+int comp_map_blocks(const comp_shared *sh, rast_regions *m, char *err, size_t n);
+int comp_map_lines(const comp_shared *sh, rast_regions *m, char *err, size_t n);
+int comp_map_column_bands(const comp_shared *sh, rast_regions *m, char *err,
+                          size_t n);
+/* A map with the cuts of `src` and owner f(src owner, arg). 0 or -1. */
+int comp_map_derive(const rast_regions *src, rast_regions *dst,
+                    int (*f)(int owner, const void *arg), const void *arg);
+/* Allocate f to hold every pixel whose owner in map satisfies
+ * keep(owner, arg): the columns spanning them, on the shortest arithmetic
+ * progression of rows holding them. *npix gets the number of such pixels.
+ * An empty set gives a frame of no rows (color and key NULL). Cleared on
+ * the host, nothing counted. 0, or -1 out of memory. */
+int comp_frame_cover(rast_frame *f, const rast_regions *map,
+                     bool (*keep)(int owner, const void *arg), const void *arg,
+                     uint64_t *npix);
+/* Pixels a frame holds. */
+uint64_t comp_frame_pixels(const rast_frame *f);
+
+/* ---- scan.c ------------------------------------------------------------- */
+/* Append every active pixel of f to bufs[owner by map], except those whose
+ * owner is `skip` (-1: none); with `reset`, mark each active pixel empty
+ * again. Counts nothing (the scheme counts what the node would do); host
+ * work is proportional to the rows and the active pixels. 0 or -1 (out of
+ * memory). */
+int comp_scan(rast_frame *f, const rast_regions *map, int skip,
+              rast_pixbuf *bufs, bool reset);
+/* Host-only copy of records into a frame (no counts). */
+void comp_frame_put(rast_frame *f, const rast_pixel *px, size_t n);
+
+/* ---- frame.c ------------------------------------------------------------ */
+/* Lend the shared scratch frame (clear); the node must hand it back clear
+ * with comp_scratch_return before it next yields. */
+rast_frame *comp_scratch_take(comp_node *cn);
+void comp_scratch_return(comp_node *cn);
+/* Stop the run (out of host memory, a broken invariant): sim_abort. */
+void comp_fail(comp_node *cn, const char *what) __attribute__((noreturn));
+
+/* ---- pixmsg.c ----------------------------------------------------------- */
+/* Simulated bytes of n pixel records: n * [pixels] record_bytes. */
+uint64_t comp_pixel_bytes(const comp_node *cn, size_t n);
+/* Send n records (px malloc'ed or NULL; ownership passes) to rank dest as
+ * message `type`, asynchronously; one message handled. `mem` bytes of node
+ * memory are released when the send completes. With more than max_pending
+ * sends in flight the oldest is waited for. */
+void comp_send(comp_node *cn, long type, int dest, rast_pixel *px, size_t n,
+               uint64_t mem, size_t max_pending);
+/* Send the records of b (then emptied) with comp_send. */
+void comp_send_buf(comp_node *cn, long type, int dest, rast_pixbuf *b,
+                   uint64_t mem, size_t max_pending);
+/* Wait for every send in flight and release its memory. */
+void comp_wait_sends(comp_node *cn);
+/* Blocking receive of a pixel message of `type` (NX_ANY: any); one message
+ * handled; its simulated size is held in node memory until comp_recv_done.
+ * *n gets the record count, *type_out and *src (may be NULL) what came. */
+rast_pixel *comp_recv(comp_node *cn, long type, size_t *n, long *type_out,
+                      int *src);
+void comp_recv_done(comp_node *cn, rast_pixel *px, size_t n);
+/* Z-merge records into a frame, counting them; every record must be in the
+ * frame (a broken region map otherwise stops the run). */
+void comp_merge(comp_node *cn, rast_frame *f, const rast_pixel *px, size_t n);
+
+/* ---- the schemes' node programs, for their variants ---------------------- */
+void comp_dpf_node(comp_node *cn);
+void comp_dpfs_node(comp_node *cn);
+
+#endif
