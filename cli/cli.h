@@ -33,6 +33,8 @@ extern const char cli_scene_usage[];
 /* The subcommands. */
 int cmd_scene(int argc, char **argv);
 int cmd_render(int argc, char **argv);
+int cmd_run(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
 int cmd_net(int argc, char **argv);
 
 #endif

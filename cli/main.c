@@ -8,6 +8,8 @@
 static const cli_command commands[] = {
     {"scene",  cmd_scene,  "SCENE [scene options] [--json] [--nff-out F]"},
     {"render", cmd_render, "SCENE [scene options] [--width W --height H] [-o F.exr] [--png F.png] [--json]"},
+    {"run",    cmd_run,    "SCENE [scene options] --procs P [--mesh RxC] --scheme NAME [--machine F] [-o F.exr] [--png F.png] [--json]"},
+    {"sweep",  cmd_sweep,  "SCENE [scene options] --schemes a,b --procs 8,16,... [--machine F] [--csv F] [--jobs N]"},
     {"net",    cmd_net,    "pingpong [--hops H] [--sizes ...] | exchange --procs P [--mesh RxC]  [--machine F] [--json]"},
 
 };
