@@ -4,8 +4,9 @@
 # check.sh must report the moved number, the missing and the stale case;
 # update must refuse without a new CHANGES line and work with one; the
 # host-dependent keys must be filtered; and every _cycles key of the
-# machine file, raised by 1, must move a case (check.sh --sensitivity;
-# GOLDEN_SENSITIVITY=0 skips it).
+# machine file, raised by 1, must move a case (check.sh --sensitivity, about
+# 25 s on 2 cores: run here only with GOLDEN_SENSITIVITY=1; CI runs it as
+# make golden-sensitivity).
 cd "$(dirname "$0")/../.." || exit 1
 source tests/cli/lib.sh
 DS=$(cd "$(dirname "$DS")" && pwd)/$(basename "$DS")
@@ -85,6 +86,6 @@ DS="$TMP/fake" bash $G/run_case.sh "$TMP/w" fake quick deltasim run
 expect_eq golden-harness-not-json "$(cat "$TMP/w/fake.rc")" 3
 
 # every _cycles key moves some case
-if [ "${GOLDEN_SENSITIVITY:-1}" != 0 ]; then
+if [ "${GOLDEN_SENSITIVITY:-0}" = 1 ]; then
     bash $G/check.sh --sensitivity
 fi

@@ -226,11 +226,17 @@ while read -r name _ cmd; do
     [ "$(cat "$d/$name.rc")" = 0 ] || { echo "FAIL sensitivity $key: $name failed with it: $(head -c 200 "$d/$name.err")"; exit 0; }
     if ! cmp -s "$d/$name.out" "$work/out/$name.out"; then
         first=$(awk -v name="$name" -f "$here/compare.awk" <(sed 's/^/> /' "$work/out/$name.out") "$d/$name.out" | head -1)
-        echo "ok sensitivity $key (moves $first)"
+        if grep -q "^$key " "$here/unexercised"; then
+            echo "FAIL sensitivity $key: listed in unexercised but moves $first (delete its line)"
+        else
+            echo "ok sensitivity $key (moves $first)"
+        fi
         exit 0
     fi
 done <"$work/sim"
-echo "FAIL sensitivity $key: raised by 1, no case moved (add a case that exercises it)"
+why=$(awk -v k="$key" '$1 == k { $1 = ""; sub(/^ +/, ""); print }' "$here/unexercised")
+if [ -n "$why" ]; then echo "ok sensitivity $key (moves nothing, listed in unexercised: $why)"
+else echo "FAIL sensitivity $key: raised by 1, no case moved (add a case that exercises it)"; fi
 KEY
 ini=$top/machine/delta.ini
 if [ "$out" != "$work/out" ]; then rm -rf "$work/out"; ln -s "$(cd "$out" && pwd)" "$work/out"; fi
