@@ -1,0 +1,311 @@
+/* test_compose.c: the composition schemes end to end on small scenes.
+ *
+ * The strongest check: the image every scheme composites equals the serial
+ * render pixel for pixel (colour and key) for P = 1 .. 512 and several mesh
+ * shapes. Then conservation of pixels, determinism, message counts, the
+ * time breakdown, the cost table, memory, and bad configurations.
+ */
+#include <criterion/criterion.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compose/compose.h"
+#include "compose/costs.h"
+
+#define W 96
+#define H 96
+
+static machine_config mc;
+static scene teapot, tree;
+static rast_frame ref_teapot, ref_tree;
+
+/* The serial render of s at W x H into f. */
+static void serial(const scene *s, rast_frame *f) {
+    char err[256];
+    rast_ctx *ctx = rast_prepare(s, W, H, err, sizeof err);
+    cr_assert_not_null(ctx, "%s", err);
+    cr_assert_eq(rast_frame_init(f, W, H), 0);
+    rast_counts c;
+    memset(&c, 0, sizeof c);
+    rast_target t = {.frame = f};
+    cr_assert_eq(rast_draw(ctx, NULL, s->ntris, &t, &c), 0);
+    rast_ctx_free(ctx);
+}
+
+/* Load the machine file and two small scenes once per test. */
+static void setup(void) {
+    char err[512];
+    cr_assert_eq(machine_config_load("machine/delta.ini", &mc, err, sizeof err), 0, "%s", err);
+    scene_options o = {.source = "teapot", .size = 5, .ground = -1};
+    cr_assert_eq(scene_load(&o, &teapot, err, sizeof err), 0, "%s", err);
+    scene_options t = {.source = "tree", .size = 3, .ground = -1};
+    cr_assert_eq(scene_load(&t, &tree, err, sizeof err), 0, "%s", err);
+    serial(&teapot, &ref_teapot);
+    serial(&tree, &ref_tree);
+}
+
+static void teardown(void) {
+    rast_frame_free(&ref_teapot);
+    rast_frame_free(&ref_tree);
+    scene_free(&teapot);
+    scene_free(&tree);
+}
+
+/* Run one frame; asserts it ran. The image is gathered when img != NULL. */
+static void run(const scene *s, const char *scheme, int rows, int cols, comp_result *r,
+                rast_frame *img) {
+    char err[4096];
+    comp_config c = {.s = s, .mc = &mc, .rows = rows, .cols = cols, .scheme = scheme,
+                     .width = W, .height = H, .want_image = img != NULL};
+    int rc = comp_run(&c, r, img, err, sizeof err);
+    cr_assert_eq(rc, COMP_OK, "%s %dx%d: %s", scheme, rows, cols, err);
+}
+
+/* Whether two frames hold the same colours and keys. */
+static bool same(const rast_frame *a, const rast_frame *b) {
+    size_t n = (size_t)a->nrows * a->stride;
+    return a->nrows == b->nrows && a->stride == b->stride &&
+           !memcmp(a->key, b->key, n * sizeof *a->key) &&
+           !memcmp(a->color, b->color, n * sizeof *a->color);
+}
+
+static const char *const all[] = {"dpf", "dpfl", "dpfs", "dpfsl", "direct", "bswap"};
+#define NALL (sizeof all / sizeof all[0])
+
+/* Every scheme, every power of two up to 512 (the machine file's default
+ * shapes), both scenes: the serial image exactly. Direct send stops at 256
+ * here (its 261,632 messages at 512 take two host seconds; the command-line
+ * test runs it once). */
+Test(compose, every_scheme_every_p_matches_serial, .init = setup, .fini = teardown,
+     .timeout = 120) {
+    static const int P[] = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512};
+    for (size_t k = 0; k < NALL; k++)
+        for (size_t i = 0; i < sizeof P / sizeof P[0]; i++) {
+            if (!strcmp(all[k], "direct") && P[i] > 256) continue;
+            int rows, cols;
+            char err[256];
+            cr_assert_eq(machine_choose_shape(&mc, P[i], NULL, &rows, &cols, err, sizeof err), 0);
+            for (int sc = 0; sc < 2; sc++) {
+                comp_result r;
+                rast_frame img;
+                run(sc ? &tree : &teapot, all[k], rows, cols, &r, &img);
+                cr_expect(same(&img, sc ? &ref_tree : &ref_teapot),
+                          "%s P=%d %s: the image differs from the serial render", all[k], P[i],
+                          sc ? "tree" : "teapot");
+                rast_frame_free(&img);
+                comp_result_free(&r);
+            }
+        }
+}
+
+/* Other mesh shapes: rows only, columns only, odd sizes. */
+Test(compose, other_shapes_match_serial, .init = setup, .fini = teardown, .timeout = 60) {
+    static const int shape[][2] = {{1, 8}, {8, 1}, {4, 2}, {2, 8}, {3, 5}, {5, 3},
+                                   {16, 1}, {1, 32}, {7, 9}};
+    for (size_t k = 0; k < NALL; k++)
+        for (size_t i = 0; i < sizeof shape / sizeof shape[0]; i++) {
+            int p = shape[i][0] * shape[i][1];
+            if (!strcmp(all[k], "bswap") && (p & (p - 1))) continue;
+            comp_result r;
+            rast_frame img;
+            run(&teapot, all[k], shape[i][0], shape[i][1], &r, &img);
+            cr_expect(same(&img, &ref_teapot), "%s %dx%d: the image differs", all[k],
+                      shape[i][0], shape[i][1]);
+            rast_frame_free(&img);
+            comp_result_free(&r);
+        }
+}
+
+/* Every record sent is merged exactly once (or re-packed by DPFS and sent
+ * again): bytes = record_bytes x (appended + packed); merged = appended for
+ * the DPFS family (whose appends are its first sends and whose re-packs
+ * are received once more), merged = packed for the others. */
+Test(compose, pixels_are_conserved, .init = setup, .fini = teardown) {
+    static const int shape[][2] = {{2, 4}, {4, 4}, {8, 8}, {4, 16}};
+    for (size_t k = 0; k < NALL; k++)
+        for (size_t i = 0; i < sizeof shape / sizeof shape[0]; i++) {
+            comp_result r;
+            run(&tree, all[k], shape[i][0], shape[i][1], &r, NULL);
+            const comp_counts *c = &r.total;
+            bool dpfs = !strncmp(all[k], "dpfs", 4);
+            cr_expect_eq(r.bytes, mc.pix.record_bytes * (c->r.pix_appended + c->pix_packed),
+                         "%s %dx%d: bytes", all[k], shape[i][0], shape[i][1]);
+            if (dpfs) {
+                cr_expect_eq(c->r.pix_merged, c->r.pix_appended, "%s: merged vs appended", all[k]);
+                cr_expect_gt(c->r.pix_appended, 0);
+            } else {
+                cr_expect_eq(c->r.pix_appended, 0, "%s: appends", all[k]);
+                cr_expect_eq(c->r.pix_merged, c->pix_packed, "%s: merged vs packed", all[k]);
+            }
+            comp_result_free(&r);
+        }
+}
+
+/* Same inputs, same times, counts and image. */
+Test(compose, runs_are_deterministic, .init = setup, .fini = teardown) {
+    for (size_t k = 0; k < NALL; k++) {
+        comp_result a, b;
+        rast_frame ia, ib;
+        run(&teapot, all[k], 4, 8, &a, &ia);
+        run(&teapot, all[k], 4, 8, &b, &ib);
+        cr_expect_eq(a.frame_ps, b.frame_ps, "%s", all[k]);
+        cr_expect_eq(a.events, b.events, "%s", all[k]);
+        cr_expect_eq(rast_frame_hash(&ia), rast_frame_hash(&ib));
+        for (int i = 0; i < a.procs; i++) {
+            cr_expect_eq(a.nodes[i].render_ps, b.nodes[i].render_ps);
+            cr_expect_eq(a.nodes[i].compose_ps, b.nodes[i].compose_ps);
+            cr_expect_eq(a.nodes[i].finish_ps, b.nodes[i].finish_ps);
+            cr_expect(!memcmp(&a.nodes[i].counts, &b.nodes[i].counts, sizeof a.nodes[i].counts));
+        }
+        rast_frame_free(&ia);
+        rast_frame_free(&ib);
+        comp_result_free(&a);
+        comp_result_free(&b);
+    }
+}
+
+/* Message counts per scheme, and the time breakdown adds up. */
+Test(compose, messages_and_breakdown, .init = setup, .fini = teardown) {
+    int R = 4, C = 8, P = R * C;
+    for (size_t k = 0; k < NALL; k++) {
+        comp_result r;
+        run(&teapot, all[k], R, C, &r, NULL);
+        cr_expect_gt(r.messages, 0, "%s", all[k]);
+        cr_expect_gt(r.bytes, 0, "%s", all[k]);
+        uint64_t two_phase = (uint64_t)P * ((C - 1) + (R - 1));
+        if (!strcmp(all[k], "dpf") || !strcmp(all[k], "dpfl"))
+            cr_expect_eq(r.messages, two_phase, "%s", all[k]);
+        else if (!strcmp(all[k], "direct"))
+            cr_expect_eq(r.messages, (uint64_t)P * (P - 1));
+        else if (!strcmp(all[k], "bswap"))
+            cr_expect_eq(r.messages, (uint64_t)P * 5);
+        else
+            cr_expect_geq(r.messages, two_phase, "%s", all[k]);
+        sim_time fmax = 0;
+        for (int i = 0; i < P; i++) {
+            const comp_node_result *n = &r.nodes[i];
+            cr_expect_eq(n->render_ps + n->compose_ps + n->idle_ps, r.frame_ps);
+            cr_expect_geq(n->idle_ps, 0);
+            cr_expect_gt(n->render_ps, 0);
+            if (n->finish_ps > fmax) fmax = n->finish_ps;
+        }
+        cr_expect_eq(fmax, r.frame_ps, "%s: frame = the slowest finish", all[k]);
+        cr_expect_eq(r.render_ps + r.compose_ps + r.idle_ps, r.frame_ps);
+        comp_result_free(&r);
+    }
+}
+
+/* One node alone sends nothing. */
+Test(compose, one_node_sends_nothing, .init = setup, .fini = teardown) {
+    for (size_t k = 0; k < NALL; k++) {
+        comp_result r;
+        run(&teapot, all[k], 1, 1, &r, NULL);
+        cr_expect_eq(r.messages, 0, "%s", all[k]);
+        cr_expect_eq(r.total.polls, 0, "%s", all[k]);
+        comp_result_free(&r);
+    }
+}
+
+/* DPFS polls once between every two triangles. */
+Test(compose, dpfs_polls_per_triangle, .init = setup, .fini = teardown) {
+    comp_result r;
+    run(&teapot, "dpfsl", 2, 4, &r, NULL);
+    cr_expect_eq(r.total.polls, teapot.ntris);
+    comp_result_free(&r);
+}
+
+/* Every count field has a row in the cost table, exactly once, and the
+ * charged compute is the table applied to the counts. */
+Test(compose, cost_table_is_exhaustive) {
+    size_t nfields = sizeof(comp_counts) / sizeof(uint64_t);
+    cr_assert_eq(comp_cost_rows, nfields);
+    for (size_t f = 0; f < nfields; f++) {
+        int seen = 0;
+        for (size_t i = 0; i < comp_cost_rows; i++)
+            seen += comp_cost_table[i].count_off == f * sizeof(uint64_t);
+        cr_expect_eq(seen, 1, "count slot %zu appears %d times", f, seen);
+    }
+    machine_config m;
+    memset(&m, 0, sizeof m);
+    comp_counts c;
+    memset(&c, 0, sizeof c);
+    c.r.light_apps = 3;
+    c.r.verts_lit = 1000;   /* documented zero: paid through light_apps */
+    c.polls = 2;
+    m.cost.vertex_light = 150000;
+    m.cost.poll = 40000;
+    cr_expect_eq(comp_cost_mcycles(&m, &c), 3 * 150000 + 2 * 40000);
+}
+
+/* Node compute is the cost table applied to the node's counts (render
+ * time alone cannot be smaller). */
+Test(compose, compute_follows_counts, .init = setup, .fini = teardown) {
+    comp_result r;
+    run(&tree, "dpfl", 1, 1, &r, NULL);
+    uint64_t mc1 = comp_cost_mcycles(&mc, &r.nodes[0].counts);
+    sim_time ps = machine_mcycles_to_ps(&mc, mc1);
+    cr_expect_eq(r.frame_ps, ps, "one node: the frame is exactly its compute");
+    cr_expect_eq(r.nodes[0].counts.r.pix_cleared, (uint64_t)W * H);
+    cr_expect_eq(r.nodes[0].counts.r.pix_scanned, 2ull * W * H);   /* frame, then strip */
+    comp_result_free(&r);
+}
+
+/* A node too small for its triangles is a result, not an error. */
+Test(compose, does_not_fit_is_a_result, .init = setup, .fini = teardown) {
+    machine_config small = mc;
+    small.mem.node_bytes = small.mem.reserve_bytes + 100000;
+    char err[4096];
+    comp_config c = {.s = &tree, .mc = &small, .rows = 1, .cols = 2, .scheme = "dpfsl",
+                     .width = W, .height = H};
+    comp_result r;
+    cr_assert_eq(comp_run(&c, &r, NULL, err, sizeof err), COMP_OK, "%s", err);
+    cr_expect(!r.fits);
+    cr_expect(strstr(r.does_not_fit, "does not fit") != NULL, "%s", r.does_not_fit);
+    comp_result_free(&r);
+    run(&tree, "dpfsl", 1, 2, &r, NULL);
+    cr_expect(r.fits);
+    cr_expect_eq(r.does_not_fit[0], '\0');
+    comp_result_free(&r);
+}
+
+/* Bad configurations are refused with a reason. */
+Test(compose, bad_configurations, .init = setup, .fini = teardown) {
+    char err[4096];
+    comp_result r;
+    comp_config c = {.s = &teapot, .mc = &mc, .rows = 2, .cols = 3, .scheme = "bswap",
+                     .width = W, .height = H};
+    cr_expect_eq(comp_run(&c, &r, NULL, err, sizeof err), COMP_BAD_INPUT);
+    cr_expect(strstr(err, "power-of-two") != NULL, "%s", err);
+    c.scheme = "nosuch";
+    cr_expect_eq(comp_run(&c, &r, NULL, err, sizeof err), COMP_BAD_INPUT);
+    cr_expect(strstr(err, "dpfsl") != NULL, "the list of known schemes: %s", err);
+    c.scheme = "dpf";
+    c.rows = 16;
+    c.cols = 32;
+    c.width = c.height = 8;
+    cr_expect_eq(comp_run(&c, &r, NULL, err, sizeof err), COMP_BAD_INPUT);
+    cr_expect(strstr(err, "cannot be cut") != NULL, "%s", err);
+    cr_expect(!comp_scheme_accepts("bswap", 3, 1, err, sizeof err));
+    cr_expect(comp_scheme_accepts("dpfsl", 3, 1, err, sizeof err));
+}
+
+/* Small DPFS buffers send many more messages, the image unchanged. */
+Test(compose, dpfs_buffer_capacity, .init = setup, .fini = teardown) {
+    char err[4096];
+    comp_result a, b;
+    rast_frame ia, ib;
+    comp_config c = {.s = &teapot, .mc = &mc, .rows = 2, .cols = 4, .scheme = "dpfs",
+                     .width = W, .height = H, .want_image = true};
+    cr_assert_eq(comp_run(&c, &a, &ia, err, sizeof err), COMP_OK, "%s", err);
+    c.opt.buffer_pixels = 8;
+    c.opt.max_pending = 1;
+    cr_assert_eq(comp_run(&c, &b, &ib, err, sizeof err), COMP_OK, "%s", err);
+    cr_expect_gt(b.messages, 4 * a.messages);
+    cr_expect_eq(a.bytes, b.bytes, "the same pixels travel");
+    cr_expect(same(&ia, &ib));
+    cr_expect(same(&ib, &ref_teapot));
+    rast_frame_free(&ia);
+    rast_frame_free(&ib);
+    comp_result_free(&a);
+    comp_result_free(&b);
+}
