@@ -1,7 +1,8 @@
-/* rast.c: the pipeline: per-triangle fetch, early back-face test, MVP
- * transform, frustum codes, clipping, fixed-point projection, culling,
- * Gouraud lighting, edge and gradient set-up and the scanline loop into a
- * frame or through a region map (docs/render.md has the conventions).
+/* rast.c: the pipeline: per-triangle fetch, Gouraud lighting of every
+ * vertex (four-lane vectors), MVP transform, frustum codes, back-face
+ * culling, clipping, fixed-point projection, edge and gradient set-up and
+ * the scanline loop into a frame or through a region map (docs/render.md
+ * has the conventions and the order).
  *
  * Everything after the float transform that decides a pixel is integer or
  * plain IEEE double arithmetic in a fixed order, and depends only on the
@@ -14,6 +15,11 @@
 #include <string.h>
 
 #include <cglm/cglm.h>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#elif defined(__aarch64__) && defined(__ARM_NEON)
+#include <arm_neon.h>
+#endif
 
 #include "render/rast.h"
 
@@ -21,7 +27,6 @@
 #define HALF (SUB / 2)                   /* a pixel centre's offset      */
 #define AFRAC 16                         /* fraction bits of attributes  */
 #define SPEC_N 1024                      /* specular table intervals     */
-#define EARLY_EPS2 (1.0f / 4096.0f)      /* (1/64)^2: see early_back()   */
 
 /* Outcode bits: frustum planes, then the guard band. */
 enum {
@@ -31,6 +36,31 @@ enum {
 };
 /* Per-triangle flags computed once in rast_prepare. */
 enum { TF_FLIP = 1, TF_DEGENERATE = 2, TF_TWO_SIDED = 4 };
+
+/* Four-lane vectors (GCC and clang vector extensions; see lighting). */
+typedef float v4f __attribute__((vector_size(16)));
+typedef int32_t v4i __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+
+/* Lane-wise square root, correctly rounded (as IEEE 754 requires of both
+ * sqrtps / fsqrt and sqrtf), hence equal to sqrtf in every lane. */
+static inline v4f v4_sqrt(v4f x) {
+#if defined(__SSE__)
+    return (v4f)_mm_sqrt_ps((__m128)x);
+#elif defined(__aarch64__) && defined(__ARM_NEON)
+    return (v4f)vsqrtq_f32((float32x4_t)x);
+#else
+    return (v4f){sqrtf(x[0]), sqrtf(x[1]), sqrtf(x[2]), sqrtf(x[3])};
+#endif
+}
+
+/* x where mask m is set, +0 elsewhere. */
+static inline v4f v4_and(v4i m, v4f x) { return (v4f)(m & (v4i)x); }
+
+static inline v4f v4_splat(float x) { return (v4f){x, x, x, x}; }
+
+/* bits where mask m is set, 0 elsewhere. */
+static inline v4i v4_bits(v4i m, int32_t bits) { return m & (v4i){bits, bits, bits, bits}; }
 
 typedef struct rast_mat {
     float kdc[3];        /* Kd x colour               */
@@ -43,15 +73,17 @@ struct rast_ctx {
     const scene *s;
     int width, height;
     float mx[4], my[4], mw[4];   /* rows x, y, w of projection x view */
+    v4f mvec[12];                /* the same, each entry in four lanes */
+    float nearf, farf;           /* near, far as the outcodes see them */
     double near, far, dscale;    /* dscale = far / (far - near)      */
     float gbx, gby;              /* guard band half-extent, NDC units */
     double xs, ys;               /* NDC -> fixed point scale          */
     float eye[3];
     int nlights;
-    float lpos[RAST_MAX_LIGHTS][3];
-    float lcol[RAST_MAX_LIGHTS][3];  /* colour / sqrt(number of lights) */
+    v4f lvec[6 * RAST_MAX_LIGHTS];   /* per light: position x, y, z and
+                                        colour / sqrt(number of lights)
+                                        r, g, b, each in all four lanes */
     rast_mat *mats;
-    float (*plane)[4];           /* unit front normal, offset          */
     uint8_t *tflags;
 };
 
@@ -152,8 +184,10 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
             return NULL;
         }
 
-    rast_ctx *c = calloc(1, sizeof *c);
+    /* aligned for the vectors it holds */
+    rast_ctx *c = aligned_alloc(_Alignof(rast_ctx), sizeof *c);
     if (!c) goto oom;
+    memset(c, 0, sizeof *c);
     c->s = s;
     c->width = width;
     c->height = height;
@@ -190,6 +224,13 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
         c->my[i] = mvp[i][1];
         c->mw[i] = mvp[i][3];
     }
+    for (int i = 0; i < 4; i++) {
+        c->mvec[i] = v4_splat(c->mx[i]);
+        c->mvec[4 + i] = v4_splat(c->my[i]);
+        c->mvec[8 + i] = v4_splat(c->mw[i]);
+    }
+    c->nearf = (float)c->near;
+    c->farf = (float)c->far;
     c->gbx = 1.0f + 2.0f * RAST_GUARD_BAND / (float)width;
     c->gby = 1.0f + 2.0f * RAST_GUARD_BAND / (float)height;
     c->xs = (double)width * (SUB / 2);
@@ -199,8 +240,8 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
     float li = s->nlights ? 1.0f / sqrtf((float)s->nlights) : 0.0f;
     for (int l = 0; l < c->nlights; l++)
         for (int k = 0; k < 3; k++) {
-            c->lpos[l][k] = s->lights[l].pos[k];
-            c->lcol[l][k] = s->lights[l].color[k] * li;
+            c->lvec[6 * l + k] = v4_splat(s->lights[l].pos[k]);
+            c->lvec[6 * l + 3 + k] = v4_splat(s->lights[l].color[k] * li);
         }
 
     c->mats = calloc(s->nmats ? s->nmats : 1, sizeof *c->mats);
@@ -222,9 +263,8 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
 
     /* Facing data: the front of a triangle is the side its vertex normals
      * point to, whatever its winding (SPD's cones are wound against them). */
-    c->plane = malloc((s->ntris ? s->ntris : 1) * sizeof *c->plane);
     c->tflags = malloc(s->ntris ? s->ntris : 1);
-    if (!c->plane || !c->tflags) goto oom;
+    if (!c->tflags) goto oom;
     for (size_t i = 0; i < s->ntris; i++) {
         const scene_tri *t = &s->tris[i];
         float e1[3], e2[3], ng[3], ns[3];
@@ -239,14 +279,7 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
         float len = sqrtf(ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]);
         uint8_t fl = s->mats[t->material].two_sided ? TF_TWO_SIDED : 0;
         if (ng[0] * ns[0] + ng[1] * ns[1] + ng[2] * ns[2] < 0.0f) fl |= TF_FLIP;
-        if (!(len > 0.0f) || !isfinite(len)) {
-            fl |= TF_DEGENERATE;
-            len = 1.0f;
-        }
-        float sgn = (fl & TF_FLIP) ? -1.0f : 1.0f;
-        for (int k = 0; k < 3; k++) c->plane[i][k] = sgn * ng[k] / len;
-        c->plane[i][3] = c->plane[i][0] * t->p[0][0] + c->plane[i][1] * t->p[0][1] +
-                         c->plane[i][2] * t->p[0][2];
+        if (!(len > 0.0f) || !isfinite(len)) fl |= TF_DEGENERATE;
         c->tflags[i] = fl;
     }
     return c;
@@ -262,7 +295,6 @@ void rast_ctx_free(rast_ctx *c) {
     if (c->mats)
         for (size_t m = 0; m < c->s->nmats; m++) free(c->mats[m].spec_tab);
     free(c->mats);
-    free(c->plane);
     free(c->tflags);
     free(c);
 }
@@ -271,77 +303,123 @@ int rast_ctx_width(const rast_ctx *c) { return c->width; }
 int rast_ctx_height(const rast_ctx *c) { return c->height; }
 double rast_ctx_far(const rast_ctx *c) { return c->far; }
 
-/* Early back-face test, before any transform: the eye is clearly behind
- * the front side's plane (its distance exceeds 1/64 of its distance to
- * the triangle). Nearly edge-on triangles go on to the exact fixed-point
- * test, so this never disagrees with it but for tiny slivers. */
-static inline bool early_back(const rast_ctx *c, size_t i) {
-    const float *pl = c->plane[i];
-    float sd = pl[0] * c->eye[0] + pl[1] * c->eye[1] + pl[2] * c->eye[2] - pl[3];
-    if (sd >= 0.0f) return false;
-    const float *p = c->s->tris[i].p[0];
-    float dx = c->eye[0] - p[0], dy = c->eye[1] - p[1], dz = c->eye[2] - p[2];
-    return sd * sd > EARLY_EPS2 * (dx * dx + dy * dy + dz * dz);
+/* ------------------------------------------------------------ lighting
+ *
+ * Four-lane float vectors. The lanes are
+ * the three vertices of a triangle (the fourth repeats vertex 0 and is
+ * ignored), so each lane runs exactly the scalar computation, light after
+ * light in the scene's order: every lane's sums are rounded in the same
+ * order as a scalar loop would round them, whatever the number of lights.
+ * Only lane-wise IEEE + - * / and a correctly rounded square root are used
+ * (no reassociation, no contraction: -ffp-contract=off), so every build
+ * computes the same bits.
+ */
+
+/* x > 1 ? 1 : x < 0 ? 0 : x, lane-wise (NaN and -0 kept, as the scalar
+ * expression keeps them). */
+static inline v4f v4_clamp01(v4f x) {
+    const v4f one = v4_splat(1.0f);
+    const v4i big = x > one, neg = x < v4_splat(0.0f);
+    return (v4f)((big & (v4i)one) | (~big & ~neg & (v4i)x));
 }
 
-/* Specular power by table: linear interpolation of powf(x, shine). */
-static inline float spec_pow(const rast_mat *m, float x) {
-    float t = x * SPEC_N;
-    int i = (int)t;
-    if (i >= SPEC_N) i = SPEC_N - 1;
-    float f = t - (float)i;
-    return m->spec_tab[i] + f * (m->spec_tab[i + 1] - m->spec_tab[i]);
+/* 1 / sqrt(q) where q > 0, else 0 (the scalar code's guard). */
+static inline v4f v4_inv_len(v4f q) {
+    v4f one = v4_splat(1.0f);
+    return v4_and(q > v4_splat(0.0f), one / v4_sqrt(q));
+}
+
+/* Specular power by table, lane-wise: linear interpolation of
+ * powf(x, shine) at x in [0, 1] (the scalar spec_pow of every lane). */
+static inline v4f v4_spec_pow(const rast_mat *m, v4f x) {
+    v4f t = x * v4_splat((float)SPEC_N);
+    v4i i = __builtin_convertvector(t, v4i);   /* truncation, as (int) */
+    v4i top = (v4i){SPEC_N - 1, SPEC_N - 1, SPEC_N - 1, SPEC_N - 1};
+    v4i over = i >= top;
+    i = (over & top) | (~over & i);
+    v4f f = t - __builtin_convertvector(i, v4f);
+    const float *tab = m->spec_tab;
+    v4f a = {tab[i[0]], tab[i[1]], tab[i[2]], tab[i[3]]};
+    v4f b = {tab[i[0] + 1], tab[i[1] + 1], tab[i[2] + 1], tab[i[3] + 1]};
+    return a + f * (b - a);
 }
 
 /* Light the three vertices of triangle t from the side `sign` (+1: the
- * side the normals point to, -1: the other): Kd colour times the sum of
- * diffuse terms plus Ks times the Phong specular terms, clamped to 0..1. */
-static void light_tri(const rast_ctx *c, const scene_tri *t, float sign,
-                      float out[3][3]) {
+ * side the normals point to, -1: the other): Kd colour times the sum over
+ * lights with N.L > 0 of I (N.L), plus Ks times the sum over those with
+ * also R.V > 0 of I (R.V)^shine, clamped to 0..1. A light a lane skips
+ * adds +0 to that lane's sums; x + (+0) == x for every x but -0, and a sum
+ * that starts at +0 is never -0 (rounding to nearest, x + y is -0 only when
+ * both are), so the sums are bit for bit those of a loop that skips it. */
+static inline void light_tri(const rast_ctx *c, const scene_tri *t, float sign,
+                             v4f px, v4f py, v4f pz, float out[3][3]) {
     const rast_mat *m = &c->mats[t->material];
-    for (int v = 0; v < 3; v++) {
-        const float *p = t->p[v];
-        float nx = sign * t->n[v][0], ny = sign * t->n[v][1], nz = sign * t->n[v][2];
-        float vx = 0, vy = 0, vz = 0;
+    const float (*n)[3] = t->n;
+    const v4f sg = v4_splat(sign);
+    const v4f nx = sg * (v4f){n[0][0], n[1][0], n[2][0], n[0][0]};
+    const v4f ny = sg * (v4f){n[0][1], n[1][1], n[2][1], n[0][1]};
+    const v4f nz = sg * (v4f){n[0][2], n[1][2], n[2][2], n[0][2]};
+    const v4f zero = v4_splat(0.0f);
+    v4f vx = zero, vy = zero, vz = zero;
+    if (m->spec) {
+        vx = v4_splat(c->eye[0]) - px;
+        vy = v4_splat(c->eye[1]) - py;
+        vz = v4_splat(c->eye[2]) - pz;
+        v4f inv = v4_inv_len(vx * vx + vy * vy + vz * vz);
+        vx *= inv;
+        vy *= inv;
+        vz *= inv;
+    }
+    v4f d0 = zero, d1 = zero, d2 = zero, s0 = zero, s1 = zero, s2 = zero;
+    for (int l = 0; l < c->nlights; l++) {
+        const v4f *lv = c->lvec + 6 * l;   /* x, y, z, r, g, b splatted */
+        const v4f lx = lv[0] - px, ly = lv[1] - py, lz = lv[2] - pz;
+        const v4f inv = v4_inv_len(lx * lx + ly * ly + lz * lz);
+        const v4f ndl = (nx * lx + ny * ly + nz * lz) * inv;
+        const v4i lit = ndl > zero;   /* false for NaN, as !(ndl > 0) */
+        const v4f r = lv[3], g = lv[4], b = lv[5];
+        d0 += v4_and(lit, ndl * r);
+        d1 += v4_and(lit, ndl * g);
+        d2 += v4_and(lit, ndl * b);
         if (m->spec) {
-            vx = c->eye[0] - p[0];
-            vy = c->eye[1] - p[1];
-            vz = c->eye[2] - p[2];
-            float vl = vx * vx + vy * vy + vz * vz;
-            float inv = vl > 0.0f ? 1.0f / sqrtf(vl) : 0.0f;
-            vx *= inv;
-            vy *= inv;
-            vz *= inv;
-        }
-        float d[3] = {0, 0, 0}, sp[3] = {0, 0, 0};
-        for (int l = 0; l < c->nlights; l++) {
-            float lx = c->lpos[l][0] - p[0], ly = c->lpos[l][1] - p[1],
-                  lz = c->lpos[l][2] - p[2];
-            float ll = lx * lx + ly * ly + lz * lz;
-            float inv = ll > 0.0f ? 1.0f / sqrtf(ll) : 0.0f;
-            float ndl = (nx * lx + ny * ly + nz * lz) * inv;
-            if (!(ndl > 0.0f)) continue;
-            d[0] += ndl * c->lcol[l][0];
-            d[1] += ndl * c->lcol[l][1];
-            d[2] += ndl * c->lcol[l][2];
-            if (m->spec) {
-                /* R = 2 (N.L) N - L; the term is (R.V)^shine. */
-                float t2 = 2.0f * ndl;
-                float rv = (t2 * nx - lx * inv) * vx + (t2 * ny - ly * inv) * vy +
+            /* R = 2 (N.L) N - L; the term is (R.V)^shine. */
+            const v4f t2 = v4_splat(2.0f) * ndl;
+            const v4f rv = (t2 * nx - lx * inv) * vx + (t2 * ny - ly * inv) * vy +
                            (t2 * nz - lz * inv) * vz;
-                if (rv > 0.0f) {
-                    float s = spec_pow(m, rv > 1.0f ? 1.0f : rv);
-                    sp[0] += s * c->lcol[l][0];
-                    sp[1] += s * c->lcol[l][1];
-                    sp[2] += s * c->lcol[l][2];
-                }
-            }
-        }
-        for (int k = 0; k < 3; k++) {
-            float col = m->kdc[k] * d[k] + m->ks * sp[k];
-            out[v][k] = col > 1.0f ? 1.0f : col < 0.0f ? 0.0f : col;
+            const v4i on = lit & (rv > zero);
+            /* min(rv, 1) where on (rv > 0 there), 0 elsewhere (keeps the
+             * table index in range) */
+            const v4f x = v4_and(on, v4_clamp01(rv));
+            const v4f sp = v4_spec_pow(m, x);
+            s0 += v4_and(on, sp * r);
+            s1 += v4_and(on, sp * g);
+            s2 += v4_and(on, sp * b);
         }
     }
+    const v4f ks = v4_splat(m->ks);
+    const v4f col[3] = {v4_clamp01(v4_splat(m->kdc[0]) * d0 + ks * s0),
+                        v4_clamp01(v4_splat(m->kdc[1]) * d1 + ks * s1),
+                        v4_clamp01(v4_splat(m->kdc[2]) * d2 + ks * s2)};
+    for (int v = 0; v < 3; v++)
+        for (int k = 0; k < 3; k++) out[v][k] = col[k][v];
+}
+
+/* The positions of a triangle's vertices, one vertex a lane (the fourth
+ * lane repeats vertex 0). */
+static inline void load_pos(const scene_tri *t, v4f *px, v4f *py, v4f *pz) {
+    const float (*p)[3] = t->p;
+    *px = (v4f){p[0][0], p[1][0], p[2][0], p[0][0]};
+    *py = (v4f){p[0][1], p[1][1], p[2][1], p[0][1]};
+    *pz = (v4f){p[0][2], p[1][2], p[2][2], p[0][2]};
+}
+
+/* The colours rast_draw gives the vertices of triangle tri (see rast.h). */
+int rast_light_tri(const rast_ctx *c, size_t tri, bool back, float rgb[3][3]) {
+    if (tri >= c->s->ntris) return -1;
+    v4f px, py, pz;
+    load_pos(&c->s->tris[tri], &px, &py, &pz);
+    light_tri(c, &c->s->tris[tri], back ? -1.0f : 1.0f, px, py, pz, rgb);
+    return 0;
 }
 
 /* Fixed-point screen position of a clip-space vertex with w >= near (the
@@ -368,6 +446,33 @@ static inline void project(const rast_ctx *c, double x, double y, double w,
     double inv;
     project_xy(c, x, y, w, o, &inv);
     o->z = depth_of(c, inv);
+}
+
+/* Fixed-point positions and 1 / w of the three vertices of a triangle
+ * that needs no clipping (w >= near, inside the guard band, so every
+ * coordinate fits an int32 with room to spare): project_xy lane-wise,
+ * the same double operations, so a vertex gets the same position here
+ * and as the unclipped vertex of a clipped triangle. */
+static inline void project3(const rast_ctx *c, v4f x, v4f y, v4f w, svert v[3],
+                            double inv[3]) {
+    const v4d one = {1.0, 1.0, 1.0, 1.0}, half = {0.5, 0.5, 0.5, 0.5};
+    const v4d xs = {c->xs, c->xs, c->xs, c->xs}, ys = {c->ys, c->ys, c->ys, c->ys};
+    const v4d iw = one / __builtin_convertvector(w, v4d);
+    const v4d tx = (__builtin_convertvector(x, v4d) * iw + one) * xs + half;
+    const v4d ty = (one - __builtin_convertvector(y, v4d) * iw) * ys + half;
+    /* fround: floor(t) = trunc(t) - (t < trunc(t)). t - trunc(t) is exact
+     * (Sterbenz), +0 when t is whole, and its sign survives the rounding
+     * to float (a tiny negative becomes -0): the sign bit says t < trunc. */
+    v4i ix = __builtin_convertvector(tx, v4i), iy = __builtin_convertvector(ty, v4i);
+    const v4d fx = tx - __builtin_convertvector(ix, v4d);
+    const v4d fy = ty - __builtin_convertvector(iy, v4d);
+    ix += (v4i)__builtin_convertvector(fx, v4f) >> 31;
+    iy += (v4i)__builtin_convertvector(fy, v4f) >> 31;
+    for (int k = 0; k < 3; k++) {
+        v[k].x = ix[k];
+        v[k].y = iy[k];
+        inv[k] = iw[k];
+    }
 }
 
 /* Sample-centre bounding box of an oriented triangle, cut to the target;
@@ -639,20 +744,22 @@ static int clip_poly(const rast_ctx *c, int codes, cvert *poly, int n) {
     return n;
 }
 
-/* Outcode of a clip-space vertex. */
-static inline int outcode(const rast_ctx *c, float x, float y, float w) {
-    int oc = 0;
-    if (x < -w) oc |= OC_LEFT;
-    if (x > w) oc |= OC_RIGHT;
-    if (y < -w) oc |= OC_BOTTOM;
-    if (y > w) oc |= OC_TOP;
-    if (w < (float)c->near) oc |= OC_NEAR;
-    if (w > (float)c->far) oc |= OC_FAR;
-    if (x < -c->gbx * w) oc |= OC_GLEFT;
-    if (x > c->gbx * w) oc |= OC_GRIGHT;
-    if (y < -c->gby * w) oc |= OC_GBOTTOM;
-    if (y > c->gby * w) oc |= OC_GTOP;
-    return oc;
+/* Outcodes of a triangle's three clip-space vertices (one a lane, as
+ * transformed), combined: *oand has the planes all three are outside of,
+ * *oor those any one is outside of. The float comparisons are those of a
+ * scalar test of each vertex (-(g w) == (-g) w exactly). */
+static inline void outcodes(const rast_ctx *c, v4f x, v4f y, v4f w, int *oand,
+                            int *oor) {
+    const v4f nw = -w, gx = v4_splat(c->gbx) * w, gy = v4_splat(c->gby) * w;
+    const v4f ngx = -gx, ngy = -gy;
+    const v4i oc = (v4_bits(x < nw, OC_LEFT) | v4_bits(x > w, OC_RIGHT) |
+                    v4_bits(y < nw, OC_BOTTOM) | v4_bits(y > w, OC_TOP) |
+                    v4_bits(w < v4_splat(c->nearf), OC_NEAR) |
+                    v4_bits(w > v4_splat(c->farf), OC_FAR) |
+                    v4_bits(x < ngx, OC_GLEFT) | v4_bits(x > gx, OC_GRIGHT) |
+                    v4_bits(y < ngy, OC_GBOTTOM) | v4_bits(y > gy, OC_GTOP));
+    *oand = oc[0] & oc[1] & oc[2];
+    *oor = oc[0] | oc[1] | oc[2];
 }
 
 /* Twice the signed area of a projected triangle (> 0: clockwise on the
@@ -684,30 +791,22 @@ static int draw_projected(svert v[3], uint32_t tri, const rast_target *t,
     return 1;
 }
 
-/* A triangle that crosses the near or far plane or the guard band: facing
- * from the homogeneous determinant, light, clip, fan and draw each piece. */
-static int draw_clipped(const rast_ctx *c, const scene_tri *st, uint8_t fl,
-                        const float cx[3], const float cy[3], const float cw[3],
-                        int codes, uint32_t tri, const rast_target *t,
-                        const trect *tr, rast_counts *cnt) {
-    double det = (double)cx[0] * ((double)cy[1] * cw[2] - (double)cw[1] * cy[2]) -
-                 (double)cy[0] * ((double)cx[1] * cw[2] - (double)cw[1] * cx[2]) +
-                 (double)cw[0] * ((double)cx[1] * cy[2] - (double)cy[1] * cx[2]);
-    if (det == 0.0) {
-        cnt->tris_rejected++;
-        return 0;
-    }
-    /* det > 0: counter-clockwise in NDC, the winding's front is seen */
-    bool front = (det > 0.0) != ((fl & TF_FLIP) != 0);
-    if (!front && !(fl & TF_TWO_SIDED)) {
-        cnt->tris_culled++;
-        return 0;
-    }
-    cnt->tris_clipped++;
-    float col[3][3];
-    light_tri(c, st, front ? 1.0f : -1.0f, col);
-    cnt->verts_lit += 3;
-    cnt->light_apps += 3 * (uint64_t)c->nlights;
+/* Homogeneous determinant det[x y w] of the three clip-space vertices:
+ * > 0 when they run counter-clockwise in NDC, correct even when w changes
+ * sign (the facing test of triangles that need clipping). */
+static inline double clip_det(v4f cx, v4f cy, v4f cw) {
+    return (double)cx[0] * ((double)cy[1] * cw[2] - (double)cw[1] * cy[2]) -
+           (double)cy[0] * ((double)cx[1] * cw[2] - (double)cw[1] * cx[2]) +
+           (double)cw[0] * ((double)cx[1] * cy[2] - (double)cy[1] * cx[2]);
+}
+
+/* Clip a lit triangle that crosses the near or far plane or the guard
+ * band against the planes in `codes`, fan the polygon and draw each piece.
+ * Returns 0, or -1 when a pixel buffer could not grow. */
+static int draw_clipped(const rast_ctx *c, v4f cx, v4f cy, v4f cw,
+                        const float col[3][3], int codes,
+                        uint32_t tri, const rast_target *t, const trect *tr,
+                        rast_counts *cnt) {
     cvert poly[12];
     for (int k = 0; k < 3; k++) {
         poly[k].x = cx[k];
@@ -727,6 +826,9 @@ static int draw_clipped(const rast_ctx *c, const scene_tri *st, uint8_t fl,
     }
     return 0;
 }
+
+/* What happens to a transformed triangle after lighting. */
+enum { FATE_REJECT, FATE_CULL, FATE_CLIP, FATE_DRAW };
 
 /* Render a list of triangles into a target (see rast.h). */
 int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n,
@@ -751,43 +853,61 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n,
             cnt->tris_rejected++;
             continue;
         }
-        if (!(fl & TF_TWO_SIDED) && early_back(c, idx)) {
-            cnt->tris_culled++;
-            continue;
-        }
         const scene_tri *st = &s->tris[idx];
-        float cx[3], cy[3], cw[3];
-        int oand = -1, oor = 0;
-        for (int k = 0; k < 3; k++) {
-            const float *p = st->p[k];
-            cx[k] = c->mx[0] * p[0] + c->mx[1] * p[1] + c->mx[2] * p[2] + c->mx[3];
-            cy[k] = c->my[0] * p[0] + c->my[1] * p[1] + c->my[2] * p[2] + c->my[3];
-            cw[k] = c->mw[0] * p[0] + c->mw[1] * p[1] + c->mw[2] * p[2] + c->mw[3];
-            int oc = outcode(c, cx[k], cy[k], cw[k]);
-            oand &= oc;
-            oor |= oc;
-        }
+        v4f px, py, pz, X, Y, W;
+        load_pos(st, &px, &py, &pz);
+        X = c->mvec[0] * px + c->mvec[1] * py + c->mvec[2] * pz + c->mvec[3];
+        Y = c->mvec[4] * px + c->mvec[5] * py + c->mvec[6] * pz + c->mvec[7];
+        W = c->mvec[8] * px + c->mvec[9] * py + c->mvec[10] * pz + c->mvec[11];
+        int oand, oor;
+        outcodes(c, X, Y, W, &oand, &oor);
         cnt->verts_transformed += 3;
-        if (oand & OC_FRUSTUM) {
-            cnt->tris_rejected++;
-            continue;
-        }
-        if (oor & OC_CLIP) {
-            if (draw_clipped(c, st, fl, cx, cy, cw, oor, (uint32_t)idx, t, &tr, cnt))
-                return -1;
-            continue;
-        }
-        svert v[3];
+        /* Facing, from the transformed positions: the homogeneous
+         * determinant for a triangle to be clipped, the fixed-point area
+         * for the others. Unknown (rejected before it is decided): the
+         * side the normals point to. */
+        bool two = (fl & TF_TWO_SIDED) != 0, front = true;
+        int fate;
+        svert v[3] = {{0}};   /* set by project3 on the paths that use it */
         double inv[3];
-        for (int k = 0; k < 3; k++) project_xy(c, cx[k], cy[k], cw[k], &v[k], &inv[k]);
-        int64_t a2 = area2_of(&v[0], &v[1], &v[2]);
-        if (a2 == 0) {
+        int64_t a2 = 0;
+        if (oand & OC_FRUSTUM) {
+            fate = FATE_REJECT;
+        } else if (oor & OC_CLIP) {
+            double det = clip_det(X, Y, W);
+            /* det > 0: counter-clockwise in NDC, the winding's front is seen */
+            front = (det > 0.0) != ((fl & TF_FLIP) != 0);
+            fate = det == 0.0 ? FATE_REJECT : front || two ? FATE_CLIP : FATE_CULL;
+            if (det == 0.0) front = true;
+        } else {
+            project3(c, X, Y, W, v, inv);
+            a2 = area2_of(&v[0], &v[1], &v[2]);
+            front = (a2 < 0) != ((fl & TF_FLIP) != 0);
+            fate = a2 == 0 ? FATE_REJECT : front || two ? FATE_DRAW : FATE_CULL;
+            if (a2 == 0) front = true;
+        }
+        /* Every triangle is lit, whatever happens to it next (the paper's
+         * pipeline lights and transforms every vertex; only culling and
+         * clipping vary the work). Two-sided: from the side facing the eye;
+         * one-sided: from the front, the only side ever drawn. */
+        float col[3][3];
+        light_tri(c, st, two && !front ? -1.0f : 1.0f, px, py, pz, col);
+        cnt->verts_lit += 3;
+        cnt->light_apps += 3 * (uint64_t)c->nlights;
+        if (c->mats[st->material].spec) cnt->light_spec_apps += 3 * (uint64_t)c->nlights;
+        if (fate == FATE_REJECT) {
             cnt->tris_rejected++;
             continue;
         }
-        bool front = (a2 < 0) != ((fl & TF_FLIP) != 0);
-        if (!front && !(fl & TF_TWO_SIDED)) {
+        if (fate == FATE_CULL) {
             cnt->tris_culled++;
+            continue;
+        }
+        if (fate == FATE_CLIP) {
+            cnt->tris_clipped++;
+            if (draw_clipped(c, X, Y, W, (const float(*)[3])col, oor, (uint32_t)idx,
+                             t, &tr, cnt))
+                return -1;
             continue;
         }
         bool swapped = a2 < 0;
@@ -805,10 +925,6 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n,
         v[0].z = depth_of(c, inv[0]);
         v[1].z = depth_of(c, inv[swapped ? 2 : 1]);
         v[2].z = depth_of(c, inv[swapped ? 1 : 2]);
-        float col[3][3];
-        light_tri(c, st, front ? 1.0f : -1.0f, col);
-        cnt->verts_lit += 3;
-        cnt->light_apps += 3 * (uint64_t)c->nlights;
         /* the colours follow their vertices through the orientation swap */
         memcpy(v[0].c, col[0], sizeof v[0].c);
         memcpy(v[1].c, col[swapped ? 2 : 1], sizeof v[1].c);

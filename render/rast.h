@@ -37,16 +37,27 @@
 /* Most lights a context accepts. */
 #define RAST_MAX_LIGHTS 64
 
-/* What a call did; every field is added to, never reset by the library. */
+/* What a call did; every field is added to, never reset by the library.
+ *
+ * rast_draw lights and transforms the 3 vertices of every triangle given
+ * that is not degenerate in world space, whatever happens to it next, so
+ * the fields down to tris_clipped depend only on the triangles given,
+ * never on the target (full frame, rectangle, scanlines or routed).
+ * Target dependent: tris_rejected (its part "no pixel centre of the
+ * target in the bounding box"), tris_setup, tris_rasterized, spans and
+ * the pix_ fields (what falls in the target, and pix_written also on what
+ * was drawn before). */
 typedef struct rast_counts {
-    uint64_t verts_transformed; /* vertices through the MVP transform      */
-    uint64_t verts_lit;         /* vertices lit                            */
+    uint64_t verts_transformed; /* vertices through the MVP transform: 3
+                                   per non-degenerate triangle given       */
+    uint64_t verts_lit;         /* vertices lit: the same 3 per triangle   */
     uint64_t light_apps;        /* vertices lit x lights                   */
     uint64_t tris_in;           /* triangles given to rast_draw            */
     uint64_t tris_culled;       /* back faces of one-sided materials       */
     uint64_t tris_clipped;      /* triangles that went through the clipper */
-    uint64_t tris_rejected;     /* outside frustum or target, zero area,
-                                   or covering no pixel centre             */
+    uint64_t tris_rejected;     /* degenerate, outside the frustum, zero
+                                   area, or no pixel centre of the target
+                                   in the bounding box                     */
     uint64_t tris_setup;        /* edge and gradient set-ups (a clipped
                                    triangle's fan counts once per piece)   */
     uint64_t tris_rasterized;   /* set-ups that produced at least one span */
@@ -58,6 +69,8 @@ typedef struct rast_counts {
     uint64_t pix_cleared;       /* frame pixels cleared                    */
     uint64_t pix_scanned;       /* frame pixels visited by a scan          */
     uint64_t pix_merged;        /* pixel records Z-merged into a frame     */
+    uint64_t light_spec_apps;   /* the light_apps that included a specular
+                                   term (materials with Ks > 0)            */
 } rast_counts;
 
 /* A frame: colour and key of the pixels of columns [x0, x1) on the rows
@@ -128,6 +141,12 @@ double rast_ctx_far(const rast_ctx *ctx);
  * the target then holds part of the result. */
 int rast_draw(const rast_ctx *ctx, const uint32_t *tris, size_t n,
               const rast_target *t, rast_counts *c);
+
+/* The colours (0..1, RGB per vertex) rast_draw's lighting gives the three
+ * vertices of triangle tri, lit from its front (the side its vertex
+ * normals point to) or, with back, from the other side. Counts nothing.
+ * Returns 0, or -1 when tri is out of range. */
+int rast_light_tri(const rast_ctx *ctx, size_t tri, bool back, float rgb[3][3]);
 
 /* Frames. init allocates a frame holding the given pixels (cleared, not
  * counted); returns 0 or -1 for a bad shape or no memory. */

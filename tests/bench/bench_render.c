@@ -2,8 +2,10 @@
  *
  * For the teapot (size 50, two-sided) and the tree (size 10) at 512 x 512:
  * the minimum over several frames of the time to clear a frame and draw
- * every triangle into it, in ms, and triangles per second at that time.
- * Usage: bench_render [FRAMES] (default 15).
+ * every triangle into it, in ms, and triangles per second at that time;
+ * also the minimum thread CPU time, steadier on a shared machine.
+ * Usage: bench_render [FRAMES [SCENE]] (default 15 frames, both scenes;
+ * SCENE teapot or tree runs only that one).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,10 +15,11 @@
 #include "render/rast.h"
 #include "scenes/scene.h"
 
-/* Host monotonic time in seconds. */
-static double now(void) {
+/* Host time in seconds on clock id (monotonic wall clock, or this
+ * thread's CPU time, which a busy machine disturbs less). */
+static double now(clockid_t id) {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
@@ -37,23 +40,25 @@ static int bench(const char *name, int size, bool two_sided, int frames) {
         return 1;
     }
     rast_target t = {.frame = &f};
-    double best = 1e30;
+    double best = 1e30, best_cpu = 1e30;
     rast_counts c;
     for (int i = 0; i < frames; i++) {
         memset(&c, 0, sizeof c);
-        double t0 = now();
+        double t0 = now(CLOCK_MONOTONIC), u0 = now(CLOCK_THREAD_CPUTIME_ID);
         rast_frame_clear(&f, &c);
         if (rast_draw(ctx, NULL, s.ntris, &t, &c)) {
             fprintf(stderr, "bench_render: draw failed\n");
             return 1;
         }
-        double dt = now() - t0;
+        double dt = now(CLOCK_MONOTONIC) - t0, du = now(CLOCK_THREAD_CPUTIME_ID) - u0;
         if (dt < best) best = dt;
+        if (du < best_cpu) best_cpu = du;
     }
     printf("%-6s size %2d%s: %7zu triangles, %7.2f ms/frame, %6.2f M triangles/s "
-           "(min of %d; set up %llu, pixels written %llu, frame %016llx)\n",
+           "(min of %d; thread CPU %.2f ms; set up %llu, pixels written %llu, "
+           "frame %016llx)\n",
            name, size, two_sided ? " two-sided" : "", s.ntris, best * 1e3,
-           (double)s.ntris / best * 1e-6, frames, (unsigned long long)c.tris_setup,
+           (double)s.ntris / best * 1e-6, frames, best_cpu * 1e3, (unsigned long long)c.tris_setup,
            (unsigned long long)c.pix_written, (unsigned long long)rast_frame_hash(&f));
     rast_frame_free(&f);
     rast_ctx_free(ctx);
@@ -65,7 +70,13 @@ static int bench(const char *name, int size, bool two_sided, int frames) {
 int main(int argc, char **argv) {
     int frames = argc > 1 ? atoi(argv[1]) : 15;
     if (frames < 1) frames = 1;
-    int rc = bench("teapot", 50, true, frames);
-    rc |= bench("tree", 10, false, frames);
+    const char *only = argc > 2 ? argv[2] : NULL;
+    if (only && strcmp(only, "teapot") && strcmp(only, "tree")) {
+        fprintf(stderr, "bench_render: scene '%s': expected teapot or tree\n", only);
+        return 2;
+    }
+    int rc = 0;
+    if (!only || !strcmp(only, "teapot")) rc |= bench("teapot", 50, true, frames);
+    if (!only || !strcmp(only, "tree")) rc |= bench("tree", 10, false, frames);
     return rc;
 }

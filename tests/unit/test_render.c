@@ -184,6 +184,25 @@ static void load_teapot(scene *s, int size, bool board) {
     cr_assert_eq(scene_load(&o, s, err, sizeof err), 0, "%s", err);
 }
 
+/* How many of the n triangles listed (NULL: 0 .. n-1) are not degenerate
+ * in world space (the same float test as rast_prepare's). */
+static uint64_t nondegenerate(const scene *s, const uint32_t *idx, size_t n) {
+    uint64_t k = 0;
+    for (size_t i = 0; i < n; i++) {
+        const scene_tri *t = &s->tris[idx ? idx[i] : i];
+        float e1[3], e2[3];
+        for (int j = 0; j < 3; j++) {
+            e1[j] = t->p[1][j] - t->p[0][j];
+            e2[j] = t->p[2][j] - t->p[0][j];
+        }
+        float x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
+              z = e1[0] * e2[1] - e1[1] * e2[0];
+        float len = sqrtf(x * x + y * y + z * z);
+        k += len > 0.0f && isfinite(len);
+    }
+    return k;
+}
+
 /* ------------------------------------------------------------ fill rule */
 
 Test(render, icosphere_watertight_one_sided) {
@@ -441,8 +460,12 @@ Test(render, shuffled_order_gives_identical_frame) {
     /* nothing is clipped here: every triangle is culled, rejected or set up */
     cr_assert_eq(c1.tris_clipped, 0);
     cr_assert_eq(c1.tris_in, c1.tris_culled + c1.tris_rejected + c1.tris_setup);
-    cr_assert_eq(c1.verts_lit, 3 * c1.tris_setup);
+    /* every non-degenerate triangle is transformed and lit, in any order */
+    cr_assert_eq(c1.verts_lit, 3 * nondegenerate(&s, NULL, s.ntris));
+    cr_assert_eq(c1.verts_lit, c2.verts_lit);
+    cr_assert_eq(c1.verts_transformed, c1.verts_lit);
     cr_assert_eq(c1.light_apps, 2 * c1.verts_lit);
+    cr_assert(c1.verts_lit > 3 * c1.tris_setup, "triangles not set up are lit too");
     free(perm);
     rast_frame_free(&ref);
     rast_frame_free(&f);
@@ -632,7 +655,10 @@ Test(render, front_follows_vertex_normals_not_winding) {
         } else {
             cr_assert_eq(active(&f), 0, "triangle %u culled", i);
             cr_assert_eq(c.tris_culled, 1);
-            cr_assert_eq(c.verts_lit, 0);
+            /* lit and transformed before it is culled */
+            cr_assert_eq(c.verts_lit, 3);
+            cr_assert_eq(c.verts_transformed, 3);
+            cr_assert_eq(c.tris_setup, 0);
         }
         rast_frame_free(&f);
     }
@@ -866,7 +892,7 @@ Test(render, counts_of_one_square) {
     add_tri(&s, a, d, c2, n, 0);
     add_tri(&s, a, c2, b, n, 1);
     float away[3] = {0, 0, -1};
-    add_tri(&s, a, c2, b, away, 1);     /* culled early */
+    add_tri(&s, a, c2, b, away, 1);     /* culled, after lighting */
     s.nlights = 2;
     s.lights[1] = (scene_light){{5, 5, 5}, {1, 1, 1}};
     s.view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
@@ -878,9 +904,10 @@ Test(render, counts_of_one_square) {
     render_full(ctx, 3, &f, &c);
     cr_assert_eq(c.tris_in, 3);
     cr_assert_eq(c.tris_culled, 1);
-    cr_assert_eq(c.verts_transformed, 6);
-    cr_assert_eq(c.verts_lit, 6);
-    cr_assert_eq(c.light_apps, 12);
+    cr_assert_eq(c.verts_transformed, 9);
+    cr_assert_eq(c.verts_lit, 9);
+    cr_assert_eq(c.light_apps, 18);
+    cr_assert_eq(c.light_spec_apps, 18, "Ks 0.2: every application is specular");
     cr_assert_eq(c.tris_setup, 2);
     cr_assert_eq(c.tris_rasterized, 2);
     /* the diagonal is a left edge of the upper-right triangle, which
