@@ -25,7 +25,7 @@ static void direct_node(comp_node *cn) {
     int P = sh->procs;
     uint64_t full = (uint64_t)sh->width * sh->height, npix;
     nx_mem_charge(cn->nx, 8 * full, "full frame");
-    rast_pixbuf *bufs = calloc((size_t)P, sizeof *bufs);
+    rast_pixbuf *bufs = comp_bufs_new((size_t)P);
     if (!bufs || comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix))
         comp_fail(cn, "out of host memory for the buffers");
 
@@ -61,7 +61,7 @@ static void direct_node(comp_node *cn) {
         comp_recv_done(cn, px, n);
     }
     comp_wait_sends(cn);
-    free(bufs);
+    comp_bufs_free(bufs, (size_t)P);
 }
 
 /* Coherent blocks. */

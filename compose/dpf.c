@@ -60,7 +60,7 @@ void comp_dpf_node(comp_node *cn) {
     rast_frame strip;
     if (comp_frame_cover(&strip, &sh->final, in_my_column, cn, &strip_pix))
         comp_fail(cn, "out of host memory for the strip");
-    rast_pixbuf *b1 = calloc((size_t)C, sizeof *b1), *b2 = calloc((size_t)R, sizeof *b2);
+    rast_pixbuf *b1 = comp_bufs_new((size_t)C), *b2 = comp_bufs_new((size_t)R);
     if (!b1 || !b2) comp_fail(cn, "out of host memory for the buffers");
 
     /* render the whole frame, then scan and pack it by first-phase partner
@@ -101,10 +101,8 @@ void comp_dpf_node(comp_node *cn) {
     phase(cn, 2, R, cn->row, b2, &strip);
 
     cn->region = strip;   /* it holds my band, now final */
-    for (int i = 0; i < C; i++) rast_pixbuf_free(&b1[i]);
-    for (int i = 0; i < R; i++) rast_pixbuf_free(&b2[i]);
-    free(b1);
-    free(b2);
+    comp_bufs_free(b1, (size_t)C);
+    comp_bufs_free(b2, (size_t)R);
 }
 
 /* Blocks: R bands of rows by C strips of columns. */

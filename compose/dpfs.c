@@ -137,7 +137,7 @@ void comp_dpfs_node(comp_node *cn) {
     uint64_t npix;
     if (comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix) ||
         comp_map_derive(&sh->final, &d.route, route_of, cn) ||
-        !(d.bufs = calloc((size_t)(d.C + d.R), sizeof *d.bufs)))
+        !(d.bufs = comp_bufs_new((size_t)(d.C + d.R))))
         comp_fail(cn, "out of host memory for the region and buffers");
     int nbufs = (d.C - 1) + (d.R - 1);
     nx_mem_charge(cn->nx, 8 * npix, "region frame");
@@ -173,8 +173,7 @@ void comp_dpfs_node(comp_node *cn) {
     comp_wait_sends(cn);
     nx_gsync(cn->nx);
 
-    for (int b = 0; b < d.C + d.R; b++) rast_pixbuf_free(&d.bufs[b]);
-    free(d.bufs);
+    comp_bufs_free(d.bufs, (size_t)(d.C + d.R));
     rast_regions_free(&d.route);
 }
 

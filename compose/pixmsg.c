@@ -98,3 +98,25 @@ void comp_merge(comp_node *cn, rast_frame *f, const rast_pixel *px, size_t n) {
     if (rast_merge(f, px, n, &cn->cnt.r)) comp_fail(cn, "a merged pixel lies outside the region");
     comp_charge(cn);
 }
+
+/* See scheme.h. */
+rast_pixbuf *comp_bufs_new(size_t n) {
+    rast_pixbuf *b = calloc(n ? n : 1, sizeof *b);
+    if (!b) return NULL;
+    for (size_t i = 0; i < n; i++) {
+        b[i].px = malloc(COMP_BUF_START * sizeof *b[i].px);
+        if (!b[i].px) {
+            comp_bufs_free(b, i);
+            return NULL;
+        }
+        b[i].cap = COMP_BUF_START;
+    }
+    return b;
+}
+
+/* See scheme.h. */
+void comp_bufs_free(rast_pixbuf *b, size_t n) {
+    if (!b) return;
+    for (size_t i = 0; i < n; i++) rast_pixbuf_free(&b[i]);
+    free(b);
+}

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Host cost of a simulated frame against the serial render it contains:
+# `deltasim render tree` and a 512-node DPFSL frame of the tree, both timed
+# whole (scene generation included) on the host. Prints both wall times,
+# their ratio (target <= 2) and the run's peak memory (target < 1 GiB).
+set -u
+DS=${DS:-./deltasim}
+
+# wall CMD...: host seconds of one run of CMD (stdout discarded).
+wall() {
+    local t0 t1
+    t0=$(date +%s.%N)
+    "$@" >/dev/null || { echo "bench-sim: '$*' failed" >&2; exit 1; }
+    t1=$(date +%s.%N)
+    awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'
+}
+
+render_s=$(wall "$DS" render tree --json)
+run_json=$("$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
+run_s=$(wall "$DS" run tree --procs 512 --scheme dpfsl --json)
+rss=$(printf '%s\n' "$run_json" | grep -o '"host_peak_rss_mb": [0-9.e+]*' | sed 's/.*: //')
+events=$(printf '%s\n' "$run_json" | grep -o '"events": [0-9]*' | sed 's/.*: //')
+ratio=$(awk -v a="$run_s" -v b="$render_s" 'BEGIN { printf "%.2f", a / b }')
+echo "render tree (serial):         $render_s s host"
+echo "run tree, 512 nodes, dpfsl:   $run_s s host ($events events)"
+echo "ratio run / render:           $ratio (target <= 2)"
+echo "run peak memory:              $(printf '%.0f' "$rss") MB (target < 1024)"
