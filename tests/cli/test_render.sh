@@ -22,6 +22,11 @@ expect_eq render_json_width "$(json_num "$TMP/a.json" width)" 512
 expect_eq render_json_triangles "$(json_num "$TMP/a.json" triangles)" 4032
 expect_eq render_json_tris_in "$(json_num "$TMP/a.json" tris_in)" 4032
 expect_eq render_json_cleared "$(json_num "$TMP/a.json" pix_cleared)" 262144
+# Every triangle is transformed and lit (the teapot has none degenerate,
+# 2 lights), not only those that reach a pixel.
+expect_eq render_json_verts_lit "$(json_num "$TMP/a.json" verts_lit)" $((3 * 4032))
+expect_eq render_json_verts_transformed "$(json_num "$TMP/a.json" verts_transformed)" $((3 * 4032))
+expect_eq render_json_light_apps "$(json_num "$TMP/a.json" light_apps)" $((3 * 2 * 4032))
 expect_match render_json_seconds "$TMP/a.json" '"seconds": [0-9]+\.[0-9]+'
 ls "$TMP" | grep -q tmp && fail render_no_temp "temporary files left" || pass render_no_temp
 
@@ -36,6 +41,9 @@ cp "$TMP/out" "$TMP/tree.json"
 expect_eq render_tree_height "$(json_num "$TMP/tree.json" height)" 100
 culled=$(json_num "$TMP/tree.json" tris_culled)
 if [ "${culled:-0}" -gt 0 ]; then pass render_tree_culls; else fail render_tree_culls "culled '$culled'"; fi
+# culled or not, every tree triangle is lit by the 7 lights
+ntree=$(json_num "$TMP/tree.json" triangles)
+expect_eq render_tree_light_apps "$(json_num "$TMP/tree.json" light_apps)" $((3 * 7 * ${ntree:-0}))
 
 # An NFF file renders too.
 expect_status render_nff 0 "$DS" render tests/fixtures/tree-s3.nff --width 64 --json
