@@ -60,10 +60,11 @@ check_cell teapot_dpf_64 teapot
 expect_eq run_mesh_field "$(json_str "$TMP/teapot_dpf_64.json" mesh)" "4x16"
 run teapot_dpfs_128 teapot dpfs 128
 check_cell teapot_dpfs_128 teapot
-run teapot_bswap_256 teapot bswap 256
-check_cell teapot_bswap_256 teapot
-run teapot_direct_512 teapot direct 512 --width 128
-expect_eq run_direct_messages "$(json_num "$TMP/teapot_direct_512.json" messages)" $((512 * 511))
+run teapot_bswap_512 teapot bswap 512
+check_cell teapot_bswap_512 teapot
+run teapot_direct_64 teapot direct 64
+check_cell teapot_direct_64 teapot
+expect_eq run_direct_messages "$(json_num "$TMP/teapot_direct_64.json" messages)" $((64 * 63))
 
 # Determinism: the same run twice, the same times and image.
 run teapot_dpfsl_64b teapot dpfsl 64
