@@ -18,7 +18,7 @@ const comp_cost_row comp_cost_table[] = {
     {"verts_transformed", CNT(r.verts_transformed), COST(vertex_transform), "vertex_transform"},
     {"verts_lit",         CNT(r.verts_lit),         FREE, "paid per light application (light_apps)"},
     {"light_apps",        CNT(r.light_apps),        COST(vertex_light), "vertex_light"},
-    {"light_spec_apps",   CNT(r.light_spec_apps),   FREE, "the specular term is part of vertex_light"},
+    {"light_spec_apps",   CNT(r.light_spec_apps),   COST(vertex_specular), "vertex_specular"},
     {"tris_in",           CNT(r.tris_in),           COST(triangle_fetch), "triangle_fetch"},
     {"tris_culled",       CNT(r.tris_culled),       FREE, "the cull test is part of triangle_fetch"},
     {"tris_clipped",      CNT(r.tris_clipped),      COST(triangle_clip), "triangle_clip"},
