@@ -68,3 +68,8 @@ if "$DS" run --help >/dev/null 2>&1; then
         case_ "run-teapot-s8-p512-$s" $tier deltasim run teapot --size 8 --procs 512 --scheme "$s" --json
     done
 fi
+
+# ---- a sweep on two host jobs: the same cells as single runs, in order
+if "$DS" sweep --help >/dev/null 2>&1; then
+    case_ sweep-teapot-s8 quick deltasim sweep teapot --size 8 --schemes dpfsl,dpf --procs 8,64 --jobs 2 --csv @TMP@/sweep.csv
+fi
