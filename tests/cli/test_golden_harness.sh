@@ -77,13 +77,18 @@ echo '{"frame_ps": 41234000000, "frame_s": 0.041234, "wall_s": 0.5, "host_peak_r
 EOF
 chmod +x "$TMP/fake"
 mkdir -p "$TMP/w"
-DS="$TMP/fake" bash $G/run_case.sh "$TMP/w" fake quick deltasim run
+DS="$TMP/fake" bash $G/run_case.sh "$TMP/w" fake quick deltasim run --json
 expect_eq golden-harness-filter "$(tr '\n' '|' <"$TMP/w/fake.out")" \
     'frame_ps 41234000000|frame_s 0.041234|nodes[0].render_ps 7|name "x y"|'
 # output that is not JSON is a failure, not an empty result
 printf '#!/bin/sh\necho "frame 12 ps"\n' >"$TMP/fake"
-DS="$TMP/fake" bash $G/run_case.sh "$TMP/w" fake quick deltasim run
+DS="$TMP/fake" bash $G/run_case.sh "$TMP/w" fake quick deltasim run --json
 expect_eq golden-harness-not-json "$(cat "$TMP/w/fake.rc")" 3
+# without --json only the files count: a CSV becomes csv.NAME[ROW].COLUMN
+printf '#!/bin/sh\nprintf "scheme,procs,frame_s,wall_s\\ndpf,8,0.5,3.2\\n" >"$2"\necho table\n' >"$TMP/fake"
+DS="$TMP/fake" bash $G/run_case.sh "$TMP/w" fake quick deltasim --csv @TMP@/cells.csv
+expect_eq golden-harness-csv "$(tr '\n' '|' <"$TMP/w/fake.out")" \
+    'csv.cells[0].scheme dpf|csv.cells[0].procs 8|csv.cells[0].frame_s 0.5|'
 
 # every _cycles key moves some case
 if [ "${GOLDEN_SENSITIVITY:-0}" = 1 ]; then
