@@ -10,6 +10,9 @@ static const cli_command commands[] = {
     {"render", cmd_render, "SCENE [scene options] [--width W --height H] [-o F.exr] [--png F.png] [--json]"},
     {"run",    cmd_run,    "SCENE [scene options] --procs P [--mesh RxC] --scheme NAME [--machine F] [-o F.exr] [--png F.png] [--json]"},
     {"sweep",  cmd_sweep,  "SCENE [scene options] --schemes a,b --procs 8,16,... [--machine F] [--csv F] [--jobs N]"},
+    {"calibrate", cmd_calibrate, "[--machine F] [--fit F] [--jobs N] [--max-iter N] [--dry-run]"},
+    {"table2", cmd_table2, "[--machine F] [--jobs N] [--csv F] [--md F]"},
+    {"figures", cmd_figures, "[--outdir D] [--table F.csv] [--machine F] [--jobs N]"},
     {"net",    cmd_net,    "pingpong [--hops H] [--sizes ...] | exchange --procs P [--mesh RxC]  [--machine F] [--json]"},
 
 };

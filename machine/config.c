@@ -65,6 +65,7 @@ static const key_def keys[] = {
     {"pixels", "record_bytes", K_U64, OFF(pix.record_bytes), false},
     {"costs", "vertex_transform_cycles", K_CYCLES, OFF(cost.vertex_transform), false},
     {"costs", "vertex_light_cycles", K_CYCLES, OFF(cost.vertex_light), false},
+    {"costs", "vertex_specular_cycles", K_CYCLES, OFF(cost.vertex_specular), false},
     {"costs", "triangle_fetch_cycles", K_CYCLES, OFF(cost.triangle_fetch), false},
     {"costs", "triangle_clip_cycles", K_CYCLES, OFF(cost.triangle_clip), false},
     {"costs", "triangle_setup_cycles", K_CYCLES, OFF(cost.triangle_setup), false},

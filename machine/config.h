@@ -74,7 +74,7 @@ typedef struct machine_config {
     } pix;
 
     struct {                         /* [costs] node compute              */
-        machine_mcycles vertex_transform, vertex_light;
+        machine_mcycles vertex_transform, vertex_light, vertex_specular;
         machine_mcycles triangle_fetch, triangle_clip, triangle_setup;
         machine_mcycles span;
         machine_mcycles pixel_test, pixel_write, pixel_append;

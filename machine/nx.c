@@ -76,6 +76,8 @@ struct nx_node {
     sim_time state_ps[MAX_STATES];
     uint64_t declared;          /* nx_mem_charge minus release           */
     nx_stats st;
+    char probe_why[48];         /* "iprobe(...)" of probe_why_type, kept  */
+    long probe_why_type;        /* so a polling loop formats it once     */
 };
 
 struct machine {
@@ -654,7 +656,7 @@ int nx_msgdone(nx_node *n, long id) {
     req_text(r, id, what, sizeof what);
     snprintf(why, sizeof why, "msgdone(%s)", what);
     n->st.nx_cpu_ps += cost;
-    sim_poll_yield(n->proc, cost, why);
+    sim_poll_charge(n->proc, cost, why);
     return 0;
 }
 
@@ -685,9 +687,14 @@ int nx_iprobe(nx_node *n, long type) {
         n->info_host = msg->host_bytes;
         return 1;
     }
-    char why[64], t[32];
-    snprintf(why, sizeof why, "iprobe(%s)", type_text(type, t, sizeof t));
-    sim_poll_yield(n->proc, cost, why);
+    if (!n->probe_why[0] || n->probe_why_type != type) {
+        char t[32];
+        snprintf(n->probe_why, sizeof n->probe_why, "iprobe(%s)",
+                 type_text(type, t, sizeof t));
+        n->probe_why_type = type;
+    }
+    /* no yield: the node has just caught up, and its next call will */
+    sim_poll_charge(n->proc, cost, n->probe_why);
     return 0;
 }
 

@@ -174,6 +174,8 @@ void sim_charge(sim_proc *p, sim_time dt)
         sim_fatal("process '%s' charged negative time %lld ps", p->name,
                   (long long)dt);
     p->clock += dt;
+    if (dt > 0)
+        p->poll_pending = false;
 }
 
 /* Yield until the engine reaches the local clock. Always through the
@@ -182,8 +184,15 @@ void sim_charge(sim_proc *p, sim_time dt)
 void sim_sync(sim_proc *p)
 {
     must_be_current(p, "sim_sync");
-    p->state = SIM_P_SLEEPING;
-    sim_queue_push(&p->eng->q, p->clock, sim_ev_wake, p, 0);
+    if (p->poll_pending) {
+        /* nothing but fruitless polls since the last one: still polling */
+        p->poll_pending = false;
+        p->state = SIM_P_POLLING;
+        sim_queue_push(&p->eng->q, p->clock, sim_ev_poll, p, 0);
+    } else {
+        p->state = SIM_P_SLEEPING;
+        sim_queue_push(&p->eng->q, p->clock, sim_ev_wake, p, 0);
+    }
     yield(p);
 }
 
@@ -206,6 +215,23 @@ void sim_poll_yield(sim_proc *p, sim_time dt, const char *why)
     p->state = SIM_P_POLLING;
     sim_queue_push(&p->eng->q, p->clock, sim_ev_poll, p, 0);
     yield(p);
+}
+
+/* Charge dt for a poll that found nothing, without yielding; the next
+ * sync counts as a poll's wake unless other work is charged first. A
+ * zero dt yields at once, as sim_poll_yield, so a loop of free polls
+ * cannot spin without the engine seeing it. */
+void sim_poll_charge(sim_proc *p, sim_time dt, const char *why)
+{
+    must_be_current(p, "sim_poll_charge");
+    if (dt <= 0) {
+        sim_poll_yield(p, dt, why);
+        return;
+    }
+    p->clock += dt;
+    if (why != p->why)
+        copy_why(p, why);
+    p->poll_pending = true;
 }
 
 /* Fire the state hook if there is one (one predictable branch if not). */
@@ -307,6 +333,7 @@ bool sim_wait(sim_proc *p, sim_cond *c, sim_time deadline, const char *why)
         sim_sync(p);
     if (deadline <= p->clock)
         return false;
+    p->poll_pending = false;
     copy_why(p, why);
     p->state = SIM_P_WAITING;
     p->cond = c;

@@ -108,6 +108,11 @@ void sim_sleep_until(sim_proc *p, sim_time t);
 /* [proc] A sync after a poll that found nothing: no progress was made.
  * A run in which only such polls happen for livelock_window is stopped. */
 void sim_poll_yield(sim_proc *p, sim_time dt, const char *why);
+/* [proc] The same without yielding: charge dt (> 0) for a poll that found
+ * nothing; the process's next sync is then counted as a fruitless poll's
+ * wake, unless it charges other work (sim_charge with dt > 0) before. A
+ * program that polls between units of work costs one yield per unit. */
+void sim_poll_charge(sim_proc *p, sim_time dt, const char *why);
 
 /* [proc] Mark a state change for the hooks (Render, Compose, ...). */
 void sim_mark_state(sim_proc *p, const char *label);

@@ -29,6 +29,8 @@ struct sim_proc {
     int index;
     sim_pstate state;
     bool signalled;         /* how the last sim_wait ended */
+    bool poll_pending;      /* sim_poll_charge since the last real work:
+                               the next sync is a fruitless poll's wake */
     sim_proc_fn body;
     void *arg;
     sim_time clock;         /* local clock, >= eng->now while running */
