@@ -169,3 +169,20 @@ golden-sensitivity: all
 
 clean:
 	rm -rf build deltasim
+
+# ---------------------------------------------------------------- the paper
+# make reproduce: Table 2 and the figures into out/ with the committed
+# calibration (docs/reproduction.md). make calibrate: refit the free costs
+# of machine/calibrate.ini to the Teapot rows and rewrite machine/delta.ini.
+reproduce:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory all
+	@mkdir -p out
+	./deltasim table2 --csv out/table2.csv --md out/table2.md | tee out/table2.txt
+	./deltasim figures --outdir out --table out/table2.csv
+	@echo "reproduce: Table 2 and Figures 6, 8-12 are in out/"
+
+calibrate:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory all
+	./deltasim calibrate
