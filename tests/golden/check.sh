@@ -11,7 +11,8 @@
 #       has gained a line since the last update
 #   bash tests/golden/check.sh --sensitivity
 #       every *_cycles key of machine/delta.ini, raised by 1, must move at
-#       least one case (tests/cli/test_golden_harness.sh)
+#       least one quick case, or be listed in unexercised (make
+#       golden-sensitivity; about 25 s)
 #
 # Environment: DS (the program, default ./deltasim), RESULTS (where "ok
 # NAME" / "FAIL NAME: why" lines go, one per case; default stdout),
