@@ -4,6 +4,12 @@
  *   deltasim run SCENE [scene options] --procs P [--mesh RxC] --scheme NAME
  *                [--machine F] [-o F.exr] [--png F.png] [--json]
  *                [--width W --height H] [--buffer-pixels N] [--max-pending N]
+ *                [--trace F.json [--trace-max N]] [--timeline F.png]
+ *                [--links F.png] [--links-csv F.csv]
+ *                [--links-metric bytes|busy] [--mosaic F.png [--mosaic-width N]]
+ *
+ * The last options observe the frame (cli/trace.h, cli/links.h,
+ * cli/mosaic.h, docs/tutorial.md) without changing it.
  */
 #include <errno.h>
 #include <limits.h>
@@ -13,13 +19,19 @@
 
 #include "cli/cli.h"
 #include "cli/json.h"
+#include "cli/links.h"
+#include "cli/mosaic.h"
 #include "cli/run_common.h"
+#include "cli/trace.h"
 #include "render/image_io.h"
 
 /* Print the usage lines to f. */
 static void usage(FILE *f) {
     fprintf(f, "usage: deltasim run SCENE [scene options] --procs P [--mesh RxC] --scheme NAME\n"
                "                    [--machine F] [-o F.exr] [--png F.png] [--json]\n"
+               "                    [--trace F.json] [--trace-max N] [--timeline F.png]\n"
+               "                    [--links F.png] [--links-csv F.csv] [--links-metric bytes|busy]\n"
+               "                    [--mosaic F.png] [--mosaic-width N]\n"
                "  scene options: %s\n"
                "  frame options: %s\n  schemes:",
             cli_scene_usage, cli_frame_usage);
@@ -101,6 +113,33 @@ static void print_text(const scene *s, const char *scheme, const comp_result *r,
     if (!r->fits) printf("  %s\n", r->does_not_fit);
 }
 
+/* What observes the frame: the trace and the link loads. */
+typedef struct run_watch {
+    trace *tr;
+    links lk;
+    bool want_links, links_ok;
+} run_watch;
+
+/* Observer glue: messages to the trace. */
+static void watch_message(void *ud, const nx_event *ev) {
+    trace_message(((run_watch *)ud)->tr, ev);
+}
+
+/* Observer glue: the network's channel statistics, copied. */
+static void watch_network(void *ud, const net *n) {
+    run_watch *w = ud;
+    if (w->want_links) w->links_ok = links_capture(&w->lk, n) == 0;
+}
+
+/* A whole number in [lo, hi] from v, or -1. */
+static long long count_arg(const char *v, long long lo, long long hi) {
+    char *end;
+    errno = 0;
+    long long x = strtoll(v, &end, 10);
+    if (!*v || *end || errno || x < lo || x > hi) return -1;
+    return x;
+}
+
 /* Parse a processor count. */
 static int procs_arg(const char *v) {
     char *end;
@@ -115,6 +154,9 @@ int cmd_run(int argc, char **argv) {
     scene_options so = {.ground = -1};
     cli_frame_opts fo = {0};
     const char *scheme = NULL, *mesh = NULL, *exr_out = NULL, *png_out = NULL;
+    const char *trace_out = NULL, *timeline_out = NULL, *links_out = NULL, *links_csv = NULL, *mosaic_out = NULL;
+    long long trace_max = 0, mosaic_width = 0;
+    links_metric metric = LINKS_BYTES;
     int procs = 0;
     bool json = false;
     for (int i = 1; i < argc;) {
@@ -129,7 +171,11 @@ int cmd_run(int argc, char **argv) {
         } else if (!strcmp(a, "--json")) {
             json = true;
         } else if (!strcmp(a, "--procs") || !strcmp(a, "--mesh") || !strcmp(a, "--scheme") ||
-                   !strcmp(a, "-o") || !strcmp(a, "--png")) {
+                   !strcmp(a, "-o") || !strcmp(a, "--png") || !strcmp(a, "--trace") ||
+                   !strcmp(a, "--timeline") ||
+                   !strcmp(a, "--trace-max") || !strcmp(a, "--links") ||
+                   !strcmp(a, "--links-csv") || !strcmp(a, "--links-metric") ||
+                   !strcmp(a, "--mosaic") || !strcmp(a, "--mosaic-width")) {
             if (i + 1 >= argc) {
                 cli_error("run: %s: expected a value", a);
                 return CLI_USAGE;
@@ -144,7 +190,31 @@ int cmd_run(int argc, char **argv) {
             } else if (!strcmp(a, "--mesh")) mesh = v;
             else if (!strcmp(a, "--scheme")) scheme = v;
             else if (!strcmp(a, "-o")) exr_out = v;
-            else png_out = v;
+            else if (!strcmp(a, "--trace")) trace_out = v;
+            else if (!strcmp(a, "--timeline")) timeline_out = v;
+            else if (!strcmp(a, "--links")) links_out = v;
+            else if (!strcmp(a, "--links-csv")) links_csv = v;
+            else if (!strcmp(a, "--mosaic")) mosaic_out = v;
+            else if (!strcmp(a, "--trace-max")) {
+                trace_max = count_arg(v, 1, UINT32_MAX);
+                if (trace_max < 0) {
+                    cli_error("run: --trace-max '%s': expected a whole number 1..%u", v,
+                              UINT32_MAX);
+                    return CLI_USAGE;
+                }
+            } else if (!strcmp(a, "--mosaic-width")) {
+                mosaic_width = count_arg(v, 64, RAST_MAX_SIDE);
+                if (mosaic_width < 0) {
+                    cli_error("run: --mosaic-width '%s': expected a whole number 64..%d", v,
+                              RAST_MAX_SIDE);
+                    return CLI_USAGE;
+                }
+            } else if (!strcmp(a, "--links-metric")) {
+                if (links_metric_parse(v, &metric)) {
+                    cli_error("run: --links-metric '%s': expected bytes or busy", v);
+                    return CLI_USAGE;
+                }
+            } else png_out = v;
         } else if (a[0] == '-' && a[1] != '\0') {
             cli_error("run: unknown option '%s'", a);
             usage(stderr);
@@ -185,6 +255,19 @@ int cmd_run(int argc, char **argv) {
     comp_config cc = {.s = &s, .mc = &mc, .rows = rows, .cols = cols, .scheme = scheme,
                       .deal = scene_deal_granularity(&so), .opt = fo.opt, .want_image = true};
     cli_frame_size(&fo, &s, &cc.width, &cc.height);
+    run_watch watch = {.want_links = links_out || links_csv};
+    comp_observer ob = {.network = watch_network, .ud = &watch};
+    if (trace_out || timeline_out) {
+        watch.tr = trace_new(rows, cols, (uint64_t)trace_max);
+        if (!watch.tr) {
+            cli_error("run: out of memory for the trace");
+            scene_free(&s);
+            return CLI_INTERNAL;
+        }
+        ob.hooks = trace_hooks(watch.tr);
+        ob.messages = watch_message;
+    }
+    if (watch.tr || watch.want_links) cc.observe = &ob;
     comp_result res;
     rast_frame img;
     double t0 = cli_host_seconds();
@@ -192,10 +275,54 @@ int cmd_run(int argc, char **argv) {
     double wall = cli_host_seconds() - t0;
     if (rc != COMP_OK) {
         cli_error("run: %s", err);
+        trace_free(watch.tr);
         scene_free(&s);
         return rc == COMP_BAD_INPUT ? CLI_USAGE : CLI_INTERNAL;
     }
     int status = CLI_OK;
+    char label[256];
+    snprintf(label, sizeof label, "%s, %s on %d nodes (%dx%d)", s.name, scheme, res.procs,
+             res.rows, res.cols);
+    if (watch.want_links && !watch.links_ok) {
+        cli_error("run: out of memory for the link statistics");
+        status = CLI_INTERNAL;
+    }
+    if (status == CLI_OK && trace_out &&
+        trace_write(watch.tr, &res, label, trace_out, err, sizeof err)) {
+        cli_error("%s", err);
+        status = CLI_INTERNAL;
+    }
+    if (status == CLI_OK && timeline_out) {
+        char title[300];
+        snprintf(title, sizeof title, "timeline: %s", label);
+        if (trace_write_timeline(watch.tr, &res, title, timeline_out, err, sizeof err)) {
+            cli_error("%s", err);
+            status = CLI_INTERNAL;
+        }
+    }
+    if (status == CLI_OK && links_csv && links_write_csv(&watch.lk, links_csv, err, sizeof err)) {
+        cli_error("%s", err);
+        status = CLI_INTERNAL;
+    }
+    if (status == CLI_OK && links_out) {
+        char title[300];
+        snprintf(title, sizeof title, "link loads: %s", label);
+        if (links_write_png(&watch.lk, metric, title, links_out, err, sizeof err)) {
+            cli_error("%s", err);
+            status = CLI_INTERNAL;
+        }
+    }
+    if (status == CLI_OK && mosaic_out) {
+        rast_ctx *ctx = rast_prepare(&s, img.width, img.height, err, sizeof err);
+        if (!ctx || mosaic_write(&s, ctx, rows, cols, cc.deal, &img, (int)mosaic_width,
+                                 mosaic_out, err, sizeof err)) {
+            cli_error("%s", err);
+            status = CLI_INTERNAL;
+        }
+        rast_ctx_free(ctx);
+    }
+    trace_free(watch.tr);
+    if (watch.links_ok) links_free(&watch.lk);
     if (exr_out && img_write_exr(exr_out, &img, s.background, err, sizeof err)) {
         cli_error("%s", err);
         status = CLI_INTERNAL;

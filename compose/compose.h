@@ -20,6 +20,7 @@
 #include <stdint.h>
 
 #include "machine/config.h"
+#include "machine/nx.h"
 #include "render/rast.h"
 #include "scenes/scene.h"
 #include "sim/sim.h"
@@ -43,6 +44,17 @@ typedef struct comp_options {
 #define COMP_DEFAULT_BUFFER_PIXELS 512
 #define COMP_DEFAULT_MAX_PENDING 8
 
+/* Optional observers of a run (each may be NULL). They see the simulation
+ * and never change it: a run with them gives the same results. */
+typedef struct comp_observer {
+    const sim_hooks *hooks;     /* installed on the engine (own ud)        */
+    nx_observer messages;       /* machine_set_observer(machine, it, ud)   */
+    /* after a frame that ran to completion, before the machine is freed:
+     * the network, for its per-channel statistics (net_channel)          */
+    void (*network)(void *ud, const net *n);
+    void *ud;
+} comp_observer;
+
 /* What to run. */
 typedef struct comp_config {
     const scene *s;
@@ -53,6 +65,7 @@ typedef struct comp_config {
     int width, height;       /* image size; 0, 0 = the scene's view        */
     comp_options opt;
     bool want_image;         /* gather the final image into comp_run's image */
+    const comp_observer *observe;   /* NULL: none                          */
 } comp_config;
 
 /* One node's share of the frame. */

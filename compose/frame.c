@@ -228,6 +228,9 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
         rc = COMP_BAD_INPUT;
         goto out;
     }
+    const comp_observer *ob = cfg->observe;
+    if (ob && ob->hooks) sim_set_hooks(eng, ob->hooks);
+    if (ob && ob->messages) machine_set_observer(m, ob->messages, ob->ud);
     sim_status st = machine_run(m, node_main, &sh);
     if (st != SIM_DONE) {
         snprintf(err, errlen, "%s: %s", sim_status_name(st), sim_report(eng));
@@ -244,6 +247,7 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
             rc = COMP_FAILED;
         }
     }
+    if (rc == COMP_OK && ob && ob->network) ob->network(ob->ud, machine_net(m));
     machine_destroy(m);
     sim_destroy(eng);
 out:

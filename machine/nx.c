@@ -33,6 +33,7 @@ struct nx_msg {
     nx_req *send_req;           /* completed at injection, if any         */
     nx_msg *next;               /* in a node's unexpected queue           */
     nx_msg *live_prev, *live_next;  /* every message not yet freed        */
+    uint64_t seq;               /* for the observer (0 without one)       */
 };
 
 enum { REQ_FREE = 0, REQ_SEND, REQ_RECV };
@@ -90,6 +91,9 @@ struct machine {
     const char *labels[MAX_STATES];
     int nlabels;
     nx_msg *live;
+    nx_observer obs;            /* machine_set_observer, or NULL          */
+    void *obs_ud;
+    uint64_t obs_seq;
 };
 
 /* ---- machine -------------------------------------------------------- */
@@ -250,6 +254,19 @@ sim_time nx_state_ps_by_label(const nx_node *n, const char *label) {
     return 0;
 }
 
+/* See nx.h. */
+void machine_set_observer(machine *m, nx_observer fn, void *ud) {
+    m->obs = fn;
+    m->obs_ud = ud;
+}
+
+/* Tell the observer (which must be set) about msg. */
+static void observe(machine *m, nx_event_kind kind, const nx_msg *msg, sim_time t) {
+    nx_event ev = {kind, msg->seq, msg->xfer.src, msg->xfer.dst, msg->type,
+                   msg->sim_bytes, msg->sys, t};
+    m->obs(m->obs_ud, &ev);
+}
+
 /* ---- accessors and shared internals --------------------------------- */
 
 int nx_mynode(const nx_node *n) { return n->rank; }
@@ -390,6 +407,7 @@ static void on_delivered(net_transfer *t, sim_time at) {
     machine *m = msg->m;
     nx_node *n = &m->nodes[t->dst];
     m->nodes[t->src].st.contention_ps += at - t->start - t->ideal_ps;
+    if (m->obs) observe(m, NX_EV_ARRIVE, msg, at);
     nx_req *prev = NULL;
     for (nx_req *r = n->posted_head; r; prev = r, r = r->next) {
         if (!matches(r->type, r->from, r->sys, msg)) continue;
@@ -478,6 +496,10 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
         n->st.msgs_sent++;
         n->st.bytes_sent += sim_bytes;
     }
+    if (m->obs) {
+        msg->seq = ++m->obs_seq;
+        observe(m, NX_EV_SEND, msg, sim_clock(n->proc));
+    }
     net_send(m->net, &msg->xfer);
 }
 
@@ -524,6 +546,7 @@ static size_t complete_recv(nx_node *n, nx_msg *msg, void *buf, size_t maxbytes,
                             bool take, const char *call) {
     machine *m = n->m;
     size_t host = msg->host_bytes;
+    if (m->obs) observe(m, NX_EV_RECV, msg, sim_clock(n->proc));
     if (msg->sys) {
         nx_cpu(n, m->cfg.nx.gsync_stage);
         n->st.sys_msgs++;
@@ -681,6 +704,7 @@ int nx_iprobe(nx_node *n, long type) {
     if (msg) {
         sim_charge(n->proc, cost);
         n->st.probes_found++;
+        if (n->m->obs) observe(n->m, NX_EV_PROBE, msg, sim_clock(n->proc));
         n->info_type = msg->type;
         n->info_node = msg->xfer.src;
         n->info_count = msg->sim_bytes;

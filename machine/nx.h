@@ -194,4 +194,33 @@ void nx_set_state(nx_node *n, const char *label);
 bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what);
 void nx_mem_release(nx_node *n, uint64_t bytes);
 
+/* ---- observation (optional) ---------------------------------------- */
+
+/* What an observer is told about a message (a timeline writer plugs in
+ * here; the simulation does not change with or without one). */
+typedef enum nx_event_kind {
+    NX_EV_SEND,      /* offered to the network, at the sender's clock       */
+    NX_EV_ARRIVE,    /* its tail reached the receiver (the event's time)    */
+    NX_EV_RECV,      /* the receiver takes it, at its clock, before the
+                        receive software is charged                        */
+    NX_EV_PROBE      /* an iprobe found it, at the prober's clock           */
+} nx_event_kind;
+
+typedef struct nx_event {
+    nx_event_kind kind;
+    uint64_t msg;        /* 1, 2, ... in order of sending: one message's
+                            events share it                                */
+    int src, dst;
+    long type;
+    uint64_t bytes;      /* simulated payload bytes                         */
+    bool sys;            /* gsync's own (header-only) message               */
+    sim_time t;
+} nx_event;
+
+typedef void (*nx_observer)(void *ud, const nx_event *ev);
+
+/* Call fn(ud, ev) at every message event from now on (NULL: none). fn
+ * must not call into the machine. */
+void machine_set_observer(machine *m, nx_observer fn, void *ud);
+
 #endif

@@ -1,0 +1,240 @@
+/* links.c: per-channel link loads as CSV and as a gnuplot heat map
+ * (links.h). */
+#include <errno.h>
+#include <inttypes.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli/links.h"
+
+/* See links.h. */
+int links_capture(links *l, const net *n) {
+    const mesh *m = net_mesh(n);
+    int nch = mesh_channels(m);
+    l->rows = m->rows;
+    l->cols = m->cols;
+    l->ch = calloc((size_t)nch, sizeof *l->ch);
+    if (!l->ch) return -1;
+    for (int id = 0; id < nch; id++)
+        if (mesh_channel_exists(m, id)) l->ch[id] = *net_channel(n, id);
+    return 0;
+}
+
+void links_free(links *l) {
+    free(l->ch);
+    l->ch = NULL;
+}
+
+int links_metric_parse(const char *s, links_metric *m) {
+    if (!strcmp(s, "bytes")) *m = LINKS_BYTES;
+    else if (!strcmp(s, "busy")) *m = LINKS_BUSY;
+    else return -1;
+    return 0;
+}
+
+int links_count(int rows, int cols) {
+    return 2 * rows * (cols - 1) + 2 * cols * (rows - 1);
+}
+
+/* The mesh ports in the order of the CSV rows. */
+static const mesh_port link_ports[4] = {MESH_EAST, MESH_WEST, MESH_SOUTH, MESH_NORTH};
+
+/* "PATH.tmp.PID" into buf; -1 when too long. */
+static int temp_name(char *buf, size_t len, const char *path) {
+    int n = snprintf(buf, len, "%s.tmp.%ld", path, (long)getpid());
+    return n < 0 || (size_t)n >= len ? -1 : 0;
+}
+
+/* Close f, then rename tmp over path; on any failure remove tmp. */
+static int commit(FILE *f, const char *tmp, const char *path, char *err, size_t errlen) {
+    bool bad = ferror(f) != 0;
+    if (fclose(f) || bad) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    if (rename(tmp, path)) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+/* Picoseconds as exact seconds ("0.000012345678"). */
+static void put_secs(FILE *f, sim_time ps) {
+    fprintf(f, "%" PRId64 ".%012" PRId64, ps / SIM_SEC, ps % SIM_SEC);
+}
+
+/* See links.h. */
+int links_write_csv(const links *l, const char *path, char *err, size_t errlen) {
+    char tmp[4200];
+    if (temp_name(tmp, sizeof tmp, path)) {
+        snprintf(err, errlen, "%s: path too long", path);
+        return -1;
+    }
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+        return -1;
+    }
+    mesh m = {l->rows, l->cols};
+    fputs("from,to,bytes,busy_s\n", f);
+    for (int r = 0; r < mesh_nodes(&m); r++)
+        for (int k = 0; k < 4; k++) {
+            int to = mesh_neighbor(&m, r, link_ports[k]);
+            if (to < 0) continue;
+            const net_channel_stats *c = &l->ch[mesh_channel(r, link_ports[k])];
+            fprintf(f, "\"%d,%d\",\"%d,%d\",%" PRIu64 ",", mesh_row(&m, r), mesh_col(&m, r),
+                    mesh_row(&m, to), mesh_col(&m, to), c->bytes);
+            put_secs(f, c->busy_ps);
+            fputc('\n', f);
+        }
+    return commit(f, tmp, path, err, errlen);
+}
+
+/* The metric of a channel. */
+static double metric_of(const net_channel_stats *c, links_metric metric) {
+    return metric == LINKS_BYTES ? (double)c->bytes : (double)c->busy_ps * 1e-12;
+}
+
+/* What the heat map script needs. */
+typedef struct heat_args {
+    const links *l;
+    links_metric metric;
+    const char *title;
+} heat_args;
+
+/* Write the gnuplot script of the heat map to f, drawing into out. */
+static void script(FILE *f, void *arg, const char *out) {
+    const heat_args *ha = arg;
+    const links *l = ha->l;
+    links_metric metric = ha->metric;
+    const char *title = ha->title;
+    mesh m = {l->rows, l->cols};
+    double lo = 0, hi = 0;
+    bool any = false;
+    for (int r = 0; r < mesh_nodes(&m); r++)
+        for (int k = 0; k < 4; k++) {
+            if (mesh_neighbor(&m, r, link_ports[k]) < 0) continue;
+            double v = metric_of(&l->ch[mesh_channel(r, link_ports[k])], metric);
+            if (!any || v < lo) lo = v;
+            if (!any || v > hi) hi = v;
+            any = true;
+        }
+    if (hi <= lo) hi = lo + 1;   /* one colour: a scale of width 1 */
+    /* pixels per node: big meshes get smaller squares, within 4000 px */
+    int cell = 2400 / (m.cols > m.rows ? m.cols : m.rows);
+    if (cell > 140) cell = 140;
+    if (cell < 48) cell = 48;
+    int w = cell * m.cols + 260, h = cell * m.rows + 140;
+    if (w < 640) w = 640;
+    if (h < 420) h = 420;
+    const char *unit = metric == LINKS_BYTES ? "wire bytes" : "busy seconds";
+    fprintf(f, "set terminal pngcairo size %d,%d font 'sans,10'\n", w, h);
+    fprintf(f, "set output '%s'\n", out);
+    fprintf(f, "set title \"%s\\n%s per channel: min %.6g, max %.6g\"\n", title, unit, lo,
+            any ? hi : lo);
+    fputs("unset key\nunset border\nunset xtics\nunset ytics\n", f);
+    fprintf(f, "set xrange [-0.6:%f]\nset yrange [%f:-0.6]\n", m.cols - 0.4, m.rows - 0.4);
+    fputs("set size ratio -1\n", f);
+    fputs("set palette defined (0 '#313695', 1 '#4575b4', 2 '#74add1', 3 '#fdae61', "
+          "4 '#f46d43', 5 '#a50026')\n", f);
+    fprintf(f, "set cbrange [%.17g:%.17g]\n", lo, hi);
+    fputs("set format cb '%.1s%c'\n", f);
+    fputs("set colorbox vertical user origin graph 1.02, graph 0 size character 2, graph 1\n",
+          f);
+    fputs("$ch << EOD\n", f);
+    for (int r = 0; r < mesh_nodes(&m); r++)
+        for (int k = 0; k < 4; k++) {
+            int to = mesh_neighbor(&m, r, link_ports[k]);
+            if (to < 0) continue;
+            double dx = mesh_col(&m, to) - mesh_col(&m, r);
+            double dy = mesh_row(&m, to) - mesh_row(&m, r);
+            /* the two directions of a link on either side of it */
+            double ox = 0.12 * dy, oy = -0.12 * dx;
+            double x0 = mesh_col(&m, r) + 0.24 * dx + ox, y0 = mesh_row(&m, r) + 0.24 * dy + oy;
+            fprintf(f, "%f %f %f %f %.17g\n", x0, y0, 0.52 * dx, 0.52 * dy,
+                    metric_of(&l->ch[mesh_channel(r, link_ports[k])], metric));
+        }
+    fputs("EOD\n$nodes << EOD\n", f);
+    for (int r = 0; r < mesh_nodes(&m); r++)
+        fprintf(f, "%d %d\n", mesh_col(&m, r), mesh_row(&m, r));
+    fputs("EOD\n", f);
+    double lw = cell >= 100 ? 4 : cell >= 70 ? 3 : 2;
+    fprintf(f, "plot $nodes using 1:2 with points pt 5 ps %f lc rgb '#808080', \\\n"
+               "     $ch using 1:2:3:4:5 with vectors filled head size screen 0.006,25 "
+               "lw %f lc palette\n", cell / 40.0, lw);
+}
+
+/* See links.h. */
+int links_write_png(const links *l, links_metric metric, const char *title, const char *path,
+                    char *err, size_t errlen) {
+    if (strpbrk(title, "\"\\")) {
+        snprintf(err, errlen, "%s: a title gnuplot cannot quote", path);
+        return -1;
+    }
+    heat_args ha = {l, metric, title};
+    return links_gnuplot(script, &ha, path, "--links", err, errlen);
+}
+
+/* See links.h. */
+int links_gnuplot(void (*script)(FILE *f, void *arg, const char *out), void *arg,
+                  const char *path, const char *what, char *err, size_t errlen) {
+    char tmp[4200];
+    if (temp_name(tmp, sizeof tmp, path) || strchr(path, '\'')) {
+        snprintf(err, errlen, "%s: a path gnuplot cannot quote", path);
+        return -1;
+    }
+    int fd[2];
+    if (pipe(fd)) {
+        snprintf(err, errlen, "%s: pipe: %s", path, strerror(errno));
+        return -1;
+    }
+    pid_t pid = fork();
+    if (pid < 0) {
+        snprintf(err, errlen, "%s: fork: %s", path, strerror(errno));
+        close(fd[0]);
+        close(fd[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        dup2(fd[0], 0);
+        close(fd[0]);
+        close(fd[1]);
+        execlp("gnuplot", "gnuplot", (char *)NULL);
+        _exit(127);
+    }
+    close(fd[0]);
+    void (*old)(int) = signal(SIGPIPE, SIG_IGN);   /* a gnuplot that dies early */
+    FILE *f = fdopen(fd[1], "w");
+    if (f) {
+        script(f, arg, tmp);
+        fclose(f);
+    } else {
+        close(fd[1]);
+    }
+    signal(SIGPIPE, old);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    struct stat st;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || stat(tmp, &st) || st.st_size == 0) {
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+            snprintf(err, errlen, "%s: gnuplot not found (needed for %s)", path, what);
+        else
+            snprintf(err, errlen, "%s: gnuplot failed to draw the picture", path);
+        remove(tmp);
+        return -1;
+    }
+    if (rename(tmp, path)) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}

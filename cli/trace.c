@@ -1,0 +1,599 @@
+/* trace.c: the Chrome trace event writer of `deltasim run --trace`
+ * (trace.h). Collects records from the engine's hooks and the machine's
+ * message observer while the frame runs, then sorts each track by time
+ * and writes the JSON once the frame is over.
+ */
+#include <errno.h>
+#include <inttypes.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/json.h"
+#include "cli/links.h"
+#include "cli/trace.h"
+
+/* Categories, in the order they are kept when the cap is reached. */
+enum { C_STATE, C_CALL, C_COUNTER, C_INSTANT, C_FLOW, NCAT };
+static const char *const cat_names[NCAT] = {
+    "state slices", "NX call slices", "counters", "iprobe instants", "message flows"};
+
+enum { K_STATE, K_CALL, K_COUNTER, K_INSTANT, K_FLOW_S, K_FLOW_F };
+
+/* One event. Slices: t, dur. Counter: value in dur. Instant: source node
+ * in peer, bytes in dur. Flow: message number in id, the other end in
+ * peer, bytes in dur. */
+typedef struct trec {
+    sim_time t, dur;
+    uint64_t id;
+    int32_t node;        /* rank, or -1 for the network */
+    int32_t peer;
+    uint32_t str;        /* state label or wait reason: a string index */
+    uint32_t seq;        /* order of recording within the category */
+    uint8_t kind, cat;
+} trec;
+
+typedef struct trec_list {
+    trec *v;
+    size_t n, cap;
+    uint64_t dropped;
+} trec_list;
+
+/* A node's open state slice and its last NX wait (kept open so that the
+ * wake-ups of one wait that go back to sleep become one slice). */
+typedef struct trace_node {
+    bool in_state;
+    uint32_t label;
+    sim_time since;
+    int call;            /* CALL_NONE, CALL_BLOCKED, CALL_DONE */
+    uint32_t why;
+    sim_time call_t0, call_t1;
+} trace_node;
+
+enum { CALL_NONE, CALL_BLOCKED, CALL_DONE };
+
+#define LABEL_CACHE 8
+
+struct trace {
+    int rows, cols, procs;
+    uint64_t max;
+    sim_hooks hooks;
+    trec_list cat[NCAT];
+    trace_node *nodes;
+    uint64_t in_flight;
+    bool finished, oom;
+    /* interned strings: offsets into arena, hashed */
+    char *arena;
+    size_t alen, acap;
+    uint32_t *offs;      /* string index -> offset */
+    size_t nstr, offs_cap;
+    uint32_t *table;     /* open addressing: string index + 1, 0 empty */
+    size_t table_cap;
+    const char *label_ptr[LABEL_CACHE];   /* static label pointers seen */
+    uint32_t label_idx[LABEL_CACHE];
+    int nlabels;
+};
+
+/* FNV-1a of a string. */
+static uint64_t str_hash(const char *s) {
+    uint64_t h = 1469598103934665603ULL;
+    for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ULL;
+    return h;
+}
+
+/* Double the string hash table; -1 out of memory. */
+static int table_grow(trace *t) {
+    size_t cap = t->table_cap ? t->table_cap * 2 : 256;
+    uint32_t *tab = calloc(cap, sizeof *tab);
+    if (!tab) return -1;
+    for (size_t i = 0; i < t->nstr; i++) {
+        size_t h = str_hash(t->arena + t->offs[i]) & (cap - 1);
+        while (tab[h]) h = (h + 1) & (cap - 1);
+        tab[h] = (uint32_t)i + 1;
+    }
+    free(t->table);
+    t->table = tab;
+    t->table_cap = cap;
+    return 0;
+}
+
+/* The index of string s (copied on first sight); 0 ("?") out of memory. */
+static uint32_t intern(trace *t, const char *s) {
+    if (t->nstr * 2 >= t->table_cap && table_grow(t)) goto oom;
+    size_t h = str_hash(s) & (t->table_cap - 1);
+    for (; t->table[h]; h = (h + 1) & (t->table_cap - 1))
+        if (!strcmp(t->arena + t->offs[t->table[h] - 1], s)) return t->table[h] - 1;
+    size_t len = strlen(s) + 1;
+    if (t->alen + len > t->acap) {
+        size_t cap = t->acap ? t->acap * 2 : 4096;
+        while (cap < t->alen + len) cap *= 2;
+        char *a = realloc(t->arena, cap);
+        if (!a) goto oom;
+        t->arena = a;
+        t->acap = cap;
+    }
+    if (t->nstr == t->offs_cap) {
+        size_t cap = t->offs_cap ? t->offs_cap * 2 : 64;
+        uint32_t *o = realloc(t->offs, cap * sizeof *o);
+        if (!o) goto oom;
+        t->offs = o;
+        t->offs_cap = cap;
+    }
+    memcpy(t->arena + t->alen, s, len);
+    t->offs[t->nstr] = (uint32_t)t->alen;
+    t->alen += len;
+    t->table[h] = (uint32_t)++t->nstr;
+    return (uint32_t)t->nstr - 1;
+oom:
+    t->oom = true;
+    return 0;
+}
+
+/* The index of a static state label, through a small pointer cache. */
+static uint32_t label_index(trace *t, const char *label) {
+    for (int i = 0; i < t->nlabels; i++)
+        if (t->label_ptr[i] == label) return t->label_idx[i];
+    uint32_t k = intern(t, label);
+    if (t->nlabels < LABEL_CACHE) {
+        t->label_ptr[t->nlabels] = label;
+        t->label_idx[t->nlabels++] = k;
+    }
+    return k;
+}
+
+/* Append a record to its category (counted as dropped beyond the cap). */
+static void push(trace *t, int cat, trec r) {
+    trec_list *l = &t->cat[cat];
+    if (l->n >= t->max) {
+        l->dropped++;
+        return;
+    }
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? l->cap * 2 : 1024;
+        if (cap > t->max) cap = (size_t)t->max;
+        trec *v = realloc(l->v, cap * sizeof *v);
+        if (!v) {
+            t->oom = true;
+            l->dropped++;
+            return;
+        }
+        l->v = v;
+        l->cap = cap;
+    }
+    r.cat = (uint8_t)cat;
+    r.seq = (uint32_t)l->n;
+    l->v[l->n++] = r;
+}
+
+/* Record a node's last NX wait, if it is over and took time. */
+static void flush_call(trace *t, int rank) {
+    trace_node *ns = &t->nodes[rank];
+    if (ns->call == CALL_DONE && ns->call_t1 > ns->call_t0)
+        push(t, C_CALL, (trec){.t = ns->call_t0, .dur = ns->call_t1 - ns->call_t0,
+                               .node = rank, .str = ns->why, .kind = K_CALL});
+    ns->call = CALL_NONE;
+}
+
+/* Close a node's state slice at time `at`. */
+static void close_state(trace *t, int rank, sim_time at) {
+    trace_node *ns = &t->nodes[rank];
+    if (ns->in_state && at > ns->since)
+        push(t, C_STATE, (trec){.t = ns->since, .dur = at - ns->since, .node = rank,
+                                .str = ns->label, .kind = K_STATE});
+    ns->in_state = false;
+}
+
+/* The rank of a process (spawned in rank order), or -1. */
+static int rank_of(const trace *t, const sim_proc *p) {
+    int r = sim_proc_index(p);
+    return r >= 0 && r < t->procs ? r : -1;
+}
+
+/* Hook: a node enters a state. */
+static void on_state(void *ud, const sim_proc *p, sim_time at, const char *label) {
+    trace *t = ud;
+    int r = rank_of(t, p);
+    if (r < 0) return;
+    trace_node *ns = &t->nodes[r];
+    uint32_t k = label_index(t, label);
+    if (ns->in_state && ns->label == k) return;
+    flush_call(t, r);
+    close_state(t, r, at);
+    ns->in_state = true;
+    ns->label = k;
+    ns->since = at;
+}
+
+/* Hook: a node starts waiting; a wait that resumes the one just ended
+ * (the same reason, no time between) extends it. */
+static void on_block(void *ud, const sim_proc *p, sim_time at, const char *why) {
+    trace *t = ud;
+    int r = rank_of(t, p);
+    if (r < 0) return;
+    trace_node *ns = &t->nodes[r];
+    uint32_t k = intern(t, why ? why : "wait");
+    if (ns->call == CALL_DONE && ns->why == k && ns->call_t1 == at) {
+        ns->call = CALL_BLOCKED;
+        return;
+    }
+    flush_call(t, r);
+    ns->call = CALL_BLOCKED;
+    ns->why = k;
+    ns->call_t0 = ns->call_t1 = at;
+}
+
+/* Hook: a node resumes. */
+static void on_unblock(void *ud, const sim_proc *p, sim_time at, bool signalled) {
+    trace *t = ud;
+    (void)signalled;
+    int r = rank_of(t, p);
+    if (r < 0 || t->nodes[r].call != CALL_BLOCKED) return;
+    t->nodes[r].call = CALL_DONE;
+    t->nodes[r].call_t1 = at;
+}
+
+/* Record the bytes-in-flight counter at time `at` (one sample per time). */
+static void counter(trace *t, sim_time at) {
+    trec_list *l = &t->cat[C_COUNTER];
+    if (l->n && l->v[l->n - 1].t == at) {
+        l->v[l->n - 1].dur = (sim_time)t->in_flight;
+        return;
+    }
+    push(t, C_COUNTER, (trec){.t = at, .dur = (sim_time)t->in_flight, .node = -1,
+                              .kind = K_COUNTER});
+}
+
+/* See trace.h. gsync's header-only messages are left out. */
+void trace_message(void *ud, const nx_event *ev) {
+    trace *t = ud;
+    if (ev->sys || ev->src < 0 || ev->src >= t->procs || ev->dst < 0 || ev->dst >= t->procs)
+        return;
+    switch (ev->kind) {
+    case NX_EV_SEND:
+        push(t, C_FLOW, (trec){.t = ev->t, .dur = (sim_time)ev->bytes, .id = ev->msg,
+                               .node = ev->src, .peer = ev->dst, .kind = K_FLOW_S});
+        t->in_flight += ev->bytes;
+        counter(t, ev->t);
+        break;
+    case NX_EV_ARRIVE:
+        t->in_flight -= ev->bytes;
+        counter(t, ev->t);
+        break;
+    case NX_EV_RECV:
+        push(t, C_FLOW, (trec){.t = ev->t, .dur = (sim_time)ev->bytes, .id = ev->msg,
+                               .node = ev->dst, .peer = ev->src, .kind = K_FLOW_F});
+        break;
+    case NX_EV_PROBE:
+        push(t, C_INSTANT, (trec){.t = ev->t, .dur = (sim_time)ev->bytes,
+                                  .node = ev->dst, .peer = ev->src, .kind = K_INSTANT});
+        break;
+    }
+}
+
+/* See trace.h. */
+trace *trace_new(int rows, int cols, uint64_t max_events) {
+    trace *t = calloc(1, sizeof *t);
+    if (!t) return NULL;
+    t->rows = rows;
+    t->cols = cols;
+    t->procs = rows * cols;
+    t->max = max_events ? max_events : TRACE_DEFAULT_MAX;
+    if (t->max > UINT32_MAX) t->max = UINT32_MAX;
+    t->nodes = calloc((size_t)t->procs, sizeof *t->nodes);
+    if (!t->nodes) {
+        free(t);
+        return NULL;
+    }
+    t->hooks = (sim_hooks){.ud = t, .state = on_state, .block = on_block,
+                           .unblock = on_unblock};
+    return t;
+}
+
+/* Free everything the collector holds. */
+void trace_free(trace *t) {
+    if (!t) return;
+    for (int c = 0; c < NCAT; c++) free(t->cat[c].v);
+    free(t->nodes);
+    free(t->arena);
+    free(t->offs);
+    free(t->table);
+    free(t);
+}
+
+const sim_hooks *trace_hooks(trace *t) { return &t->hooks; }
+
+/* Order of a track's events: by time, slices before points, the longer
+ * slice first (a parent before what it holds), then by category and
+ * recording order. The network track goes last. */
+static int rec_cmp(const void *pa, const void *pb) {
+    const trec *a = pa, *b = pb;
+    long na = a->node < 0 ? INT32_MAX : a->node, nb = b->node < 0 ? INT32_MAX : b->node;
+    if (na != nb) return na < nb ? -1 : 1;
+    if (a->t != b->t) return a->t < b->t ? -1 : 1;
+    bool sa = a->kind == K_STATE || a->kind == K_CALL;
+    bool sb = b->kind == K_STATE || b->kind == K_CALL;
+    if (sa != sb) return sa ? -1 : 1;
+    if (sa && a->dur != b->dur) return a->dur > b->dur ? -1 : 1;
+    if (a->cat != b->cat) return a->cat < b->cat ? -1 : 1;
+    return a->seq < b->seq ? -1 : a->seq > b->seq;
+}
+
+/* Microseconds of a picosecond count, exactly ("12.345678"). */
+static void put_us(FILE *f, sim_time ps) {
+    fprintf(f, "%" PRId64 ".%06" PRId64, ps / 1000000, ps % 1000000);
+}
+
+/* Colour names of Chrome's viewer for the state slices. */
+static const char *state_cname(const char *label) {
+    if (!strcmp(label, "render")) return "thread_state_running";
+    if (!strcmp(label, "compose")) return "thread_state_iowait";
+    return "thread_state_sleeping";
+}
+
+/* The NX call a wait reason names: its leading word ("crecv(...)"). */
+static void call_name(const char *why, char *buf, size_t len) {
+    size_t n = strcspn(why, "( ");
+    if (n >= len) n = len - 1;
+    memcpy(buf, why, n);
+    buf[n] = '\0';
+}
+
+/* Write one event line. */
+static void put_event(FILE *f, const trace *t, const trec *r) {
+    const char *s = t->arena ? t->arena + t->offs[r->str] : "?";
+    int pid = r->node < 0 ? t->rows : r->node / t->cols;
+    int tid = r->node < 0 ? 0 : r->node;
+    fprintf(f, "{\"pid\":%d,\"tid\":%d,\"ts\":", pid, tid);
+    put_us(f, r->t);
+    switch (r->kind) {
+    case K_STATE:
+        fputs(",\"ph\":\"X\",\"dur\":", f);
+        put_us(f, r->dur);
+        fputs(",\"cat\":\"state\",\"name\":", f);
+        cli_json_string(f, s);
+        fprintf(f, ",\"cname\":\"%s\"}", state_cname(s));
+        break;
+    case K_CALL: {
+        char name[32];
+        call_name(s, name, sizeof name);
+        fputs(",\"ph\":\"X\",\"dur\":", f);
+        put_us(f, r->dur);
+        fputs(",\"cat\":\"nx\",\"name\":", f);
+        cli_json_string(f, name);
+        fputs(",\"args\":{\"wait\":", f);
+        cli_json_string(f, s);
+        fputs("}}", f);
+        break;
+    }
+    case K_COUNTER:
+        fprintf(f, ",\"ph\":\"C\",\"name\":\"bytes in flight\",\"args\":{\"bytes\":%" PRId64 "}}",
+                r->dur);
+        break;
+    case K_INSTANT:
+        fprintf(f, ",\"ph\":\"i\",\"s\":\"t\",\"cat\":\"nx\",\"name\":\"iprobe found\","
+                   "\"args\":{\"from\":%d,\"bytes\":%" PRId64 "}}", r->peer, r->dur);
+        break;
+    case K_FLOW_S:
+        fprintf(f, ",\"ph\":\"s\",\"id\":%" PRIu64 ",\"cat\":\"msg\",\"name\":\"message\","
+                   "\"args\":{\"to\":%d,\"bytes\":%" PRId64 "}}", r->id, r->peer, r->dur);
+        break;
+    case K_FLOW_F:
+        fprintf(f, ",\"ph\":\"f\",\"bp\":\"e\",\"id\":%" PRIu64 ",\"cat\":\"msg\","
+                   "\"name\":\"message\"}", r->id);
+        break;
+    }
+}
+
+/* Close every node's slices at its finish and add its idle slice to the
+ * end of the frame. */
+static void finish(trace *t, const comp_result *res) {
+    if (t->finished) return;
+    t->finished = true;
+    uint32_t idle = intern(t, "idle");
+    for (int i = 0; i < t->procs && i < res->procs; i++) {
+        sim_time end = res->nodes[i].finish_ps;
+        if (t->nodes[i].call == CALL_BLOCKED) {   /* cannot happen in a finished run */
+            t->nodes[i].call = CALL_DONE;
+            t->nodes[i].call_t1 = end;
+        }
+        flush_call(t, i);
+        close_state(t, i, end);
+        if (res->frame_ps > end)
+            push(t, C_STATE, (trec){.t = end, .dur = res->frame_ps - end, .node = i,
+                                    .str = idle, .kind = K_STATE});
+    }
+}
+
+/* See trace.h. */
+int trace_write(trace *t, const comp_result *res, const char *label, const char *path,
+                char *err, size_t errlen) {
+    finish(t, res);
+    if (t->oom) {
+        snprintf(err, errlen, "%s: out of memory collecting the trace", path);
+        return -1;
+    }
+    uint64_t meta = 2 * (uint64_t)t->rows + 2 * (uint64_t)t->procs + 2;
+    uint64_t total = meta + t->cat[C_STATE].n;
+    bool keep[NCAT] = {true};
+    char left[256] = "";
+    uint64_t left_n = 0;
+    uint64_t all_n = meta;
+    for (int c = 0; c < NCAT; c++) all_n += t->cat[c].n + t->cat[c].dropped;
+    /* keep order: NX calls, counters, instants, flows (flows go first) */
+    for (int c = C_CALL; c < NCAT; c++) {
+        uint64_t n = t->cat[c].n + t->cat[c].dropped;
+        keep[c] = !t->cat[c].dropped && total + n <= t->max;
+        if (keep[c]) total += n;
+    }
+    for (int c = NCAT - 1; c > C_STATE; c--)
+        if (!keep[c] && t->cat[c].n + t->cat[c].dropped) {
+            size_t l = strlen(left);
+            snprintf(left + l, sizeof left - l, "%s%s", l ? ", " : "", cat_names[c]);
+            left_n += t->cat[c].n + t->cat[c].dropped;
+        }
+    if (left_n)
+        fprintf(stderr, "deltasim: trace: %" PRIu64 " events would exceed the cap of %" PRIu64
+                " (--trace-max): left out %s (%" PRIu64 " events)\n", all_n, t->max, left,
+                left_n);
+    if (t->cat[C_STATE].dropped)
+        fprintf(stderr, "deltasim: trace: the cap of %" PRIu64 " also cut %" PRIu64
+                " state slices: the timeline is incomplete\n", t->max,
+                t->cat[C_STATE].dropped);
+
+    size_t n = 0;
+    for (int c = 0; c < NCAT; c++)
+        if (keep[c]) n += t->cat[c].n;
+    trec *all = malloc((n ? n : 1) * sizeof *all);
+    if (!all) {
+        snprintf(err, errlen, "%s: out of memory for %zu trace events", path, n);
+        return -1;
+    }
+    size_t k = 0;
+    for (int c = 0; c < NCAT; c++)
+        if (keep[c]) {
+            memcpy(all + k, t->cat[c].v, t->cat[c].n * sizeof *all);
+            k += t->cat[c].n;
+        }
+    qsort(all, n, sizeof *all, rec_cmp);
+
+    char tmp[4200];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
+        snprintf(err, errlen, "%s: path too long", path);
+        free(all);
+        return -1;
+    }
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+        free(all);
+        return -1;
+    }
+    fputs("{\"displayTimeUnit\":\"ns\",\"otherData\":{\"source\":\"deltasim run\",\"run\":", f);
+    cli_json_string(f, label ? label : "");
+    fprintf(f, ",\"procs\":%d,\"mesh\":\"%dx%d\",\"frame_us\":\"", t->procs, t->rows, t->cols);
+    put_us(f, res->frame_ps);
+    fprintf(f, "\",\"events\":%zu,\"left_out\":%" PRIu64 ",\"state_slices_cut\":%" PRIu64 "},\n"
+               "\"traceEvents\":[\n", n + (size_t)meta, left_n, t->cat[C_STATE].dropped);
+    for (int r = 0; r < t->rows; r++)
+        fprintf(f, "{\"ph\":\"M\",\"pid\":%d,\"name\":\"process_name\",\"args\":{\"name\":"
+                   "\"row %d\"}},\n{\"ph\":\"M\",\"pid\":%d,\"name\":\"process_sort_index\","
+                   "\"args\":{\"sort_index\":%d}},\n", r, r, r, r);
+    fprintf(f, "{\"ph\":\"M\",\"pid\":%d,\"name\":\"process_name\",\"args\":{\"name\":"
+               "\"network\"}},\n{\"ph\":\"M\",\"pid\":%d,\"name\":\"process_sort_index\","
+               "\"args\":{\"sort_index\":%d}}", t->rows, t->rows, t->rows);
+    for (int i = 0; i < t->procs; i++)
+        fprintf(f, ",\n{\"ph\":\"M\",\"pid\":%d,\"tid\":%d,\"name\":\"thread_name\",\"args\":"
+                   "{\"name\":\"node %d (%d,%d)\"}},\n{\"ph\":\"M\",\"pid\":%d,\"tid\":%d,"
+                   "\"name\":\"thread_sort_index\",\"args\":{\"sort_index\":%d}}",
+                i / t->cols, i, i, i / t->cols, i % t->cols, i / t->cols, i, i);
+    for (size_t i = 0; i < n; i++) {
+        fputs(",\n", f);
+        put_event(f, t, &all[i]);
+    }
+    fputs("\n]}\n", f);
+    free(all);
+    bool bad = ferror(f) != 0;
+    if (fclose(f) || bad) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    if (rename(tmp, path)) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- the timeline picture ------------------------------------------- */
+
+enum { TL_BINS = 1000, TL_RENDER = 0, TL_COMPOSE, TL_WAIT, TL_IDLE, TL_CLASSES };
+
+/* What the timeline script needs. */
+typedef struct timeline_args {
+    trace *t;
+    const comp_result *res;
+    const char *title;
+} timeline_args;
+
+/* Add the overlap of [a, a + d) with the bins of row `node` to class k. */
+static void spread(sim_time *acc, sim_time frame, int node, int k, sim_time a, sim_time d) {
+    sim_time b = a + d;
+    int first = (int)((__int128)a * TL_BINS / frame), last = (int)((__int128)(b - 1) * TL_BINS / frame);
+    if (first < 0) first = 0;
+    if (last >= TL_BINS) last = TL_BINS - 1;
+    for (int i = first; i <= last; i++) {
+        sim_time lo = (sim_time)((__int128)frame * i / TL_BINS);
+        sim_time hi = (sim_time)((__int128)frame * (i + 1) / TL_BINS);
+        sim_time x = (a > lo ? a : lo), y = (b < hi ? b : hi);
+        if (y > x) acc[((size_t)node * TL_BINS + (size_t)i) * TL_CLASSES + (size_t)k] += y - x;
+    }
+}
+
+/* The gnuplot script of the timeline: one row of bins per node, each bin
+ * coloured by what the node mostly did in it (NX wait when it waited for
+ * at least half of the bin). */
+static void timeline_script(FILE *f, void *arg, const char *out) {
+    timeline_args *ta = arg;
+    trace *t = ta->t;
+    sim_time frame = ta->res->frame_ps > 0 ? ta->res->frame_ps : 1;
+    int P = t->procs;
+    sim_time *acc = calloc((size_t)P * TL_BINS * TL_CLASSES, sizeof *acc);
+    if (!acc) return;   /* gnuplot then draws nothing and the caller fails */
+    uint32_t render = intern(t, "render"), compose = intern(t, "compose");
+    for (size_t i = 0; i < t->cat[C_STATE].n; i++) {
+        const trec *r = &t->cat[C_STATE].v[i];
+        int k = r->str == render ? TL_RENDER : r->str == compose ? TL_COMPOSE : TL_IDLE;
+        spread(acc, frame, r->node, k, r->t, r->dur);
+    }
+    for (size_t i = 0; i < t->cat[C_CALL].n; i++) {
+        const trec *r = &t->cat[C_CALL].v[i];
+        spread(acc, frame, r->node, TL_WAIT, r->t, r->dur);
+    }
+    int h = P <= 64 ? 160 + 10 * P : 160 + 2 * P;
+    if (h > 1400) h = 1400;
+    double ms = (double)frame * 1e-9;
+    fprintf(f, "set terminal pngcairo size 1200,%d font 'sans,10'\n", h);
+    fprintf(f, "set output '%s'\nset title \"%s\"\n", out, ta->title);
+    fputs("unset key\nset xlabel 'simulated time (ms)'\nset ylabel 'node (rank)'\n", f);
+    fprintf(f, "set xrange [0:%.17g]\nset yrange [%f:-0.5]\n", ms, P - 0.5);
+    fputs("set palette maxcolors 4\nset palette defined (0 '#1a9850', 1 '#fdae61', "
+          "2 '#d73027', 3 '#d9d9d9')\nset cbrange [-0.5:3.5]\n"
+          "set cbtics ('render' 0, 'compose' 1, 'NX wait' 2, 'idle' 3)\n", f);
+    fputs("$m << EOD\n", f);
+    for (int n = 0; n < P; n++) {
+        for (int i = 0; i < TL_BINS; i++) {
+            const sim_time *c = &acc[((size_t)n * TL_BINS + (size_t)i) * TL_CLASSES];
+            sim_time span = (sim_time)((__int128)frame * (i + 1) / TL_BINS) -
+                            (sim_time)((__int128)frame * i / TL_BINS);
+            int k = TL_IDLE;
+            if (2 * c[TL_WAIT] >= span && c[TL_WAIT] > 0) k = TL_WAIT;
+            else if (c[TL_RENDER] >= c[TL_COMPOSE] && c[TL_RENDER] >= c[TL_IDLE]) k = TL_RENDER;
+            else if (c[TL_COMPOSE] >= c[TL_IDLE]) k = TL_COMPOSE;
+            fprintf(f, "%s%d", i ? " " : "", k);
+        }
+        fputc('\n', f);
+    }
+    fprintf(f, "EOD\nplot $m matrix using (($1 + 0.5) * %.17g):2:3 with image\n",
+            ms / TL_BINS);
+    free(acc);
+}
+
+/* See trace.h. */
+int trace_write_timeline(trace *t, const comp_result *res, const char *title,
+                         const char *path, char *err, size_t errlen) {
+    finish(t, res);
+    if (t->oom) {
+        snprintf(err, errlen, "%s: out of memory collecting the timeline", path);
+        return -1;
+    }
+    if (strpbrk(title, "\"\\")) {
+        snprintf(err, errlen, "%s: a title gnuplot cannot quote", path);
+        return -1;
+    }
+    timeline_args ta = {t, res, title};
+    return links_gnuplot(timeline_script, &ta, path, "--timeline", err, errlen);
+}
