@@ -5,7 +5,9 @@
  * Figure 10 (relative speedup of both scenes under DPFL and DPFSL),
  * Figures 11 and 12 (DPFSL's Render and Compose time against P for the
  * Teapot and the Tree) as PNG and SVG through gnuplot, and Figures 8/9
- * (the two scenes rendered) as PNG. The numbers come from a Table 2 run,
+ * (the two scenes rendered) as PNG, Figure 6 (what each of 4 nodes
+ * rendered of the Teapot beside the composited frame, cli/mosaic.h) as
+ * fig6-teapot-4nodes.png. The numbers come from a Table 2 run,
  * or from the CSV a previous `deltasim table2 --csv` wrote (--table), so
  * `make reproduce` runs every cell once. Each figure's data (.dat) and
  * gnuplot script (.gp) stay beside it, to be re-plotted by hand.
@@ -23,6 +25,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "cli/mosaic.h"
 #include "cli/table2.h"
 #include "render/image_io.h"
 #include "render/rast.h"
@@ -271,6 +274,25 @@ static int render_scene(const char *dir, int si, const char *name) {
     return rc;
 }
 
+/* Figure 6: the Teapot on 2 x 2 nodes under DPFSL, each node's sub-image
+ * beside the composited frame, to outdir/name. 0 or -1. */
+static int figure6(const char *dir, const char *machine_path, const char *name) {
+    machine_config mc;
+    scene s;
+    char err[4300], path[4200];
+    scene_options so = {.source = "teapot", .ground = -1};
+    if (machine_config_find(machine_path, &mc, err, sizeof err) ||
+        scene_load(&so, &s, err, sizeof err)) {
+        cli_error("%s", err);
+        return -1;
+    }
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    int rc = mosaic_run_write(&s, &mc, "dpfsl", 2, 2, 0, path, err, sizeof err);
+    if (rc) cli_error("%s", err);
+    scene_free(&s);
+    return rc;
+}
+
 /* Print the usage line to f. */
 static void usage(FILE *f) {
     fputs("usage: deltasim figures [--outdir D] [--table F.csv] [--machine F] [--jobs N]\n"
@@ -326,8 +348,9 @@ int cmd_figures(int argc, char **argv) {
         t2_free(&t);
     }
     if (figure10(outdir, &d) || breakdown(outdir, &d, 0, 11) || breakdown(outdir, &d, 1, 12) ||
-        render_scene(outdir, 0, "fig8-teapot.png") || render_scene(outdir, 1, "fig9-tree.png"))
+        render_scene(outdir, 0, "fig8-teapot.png") || render_scene(outdir, 1, "fig9-tree.png") ||
+        figure6(outdir, machine_path, "fig6-teapot-4nodes.png"))
         return CLI_INTERNAL;
-    fprintf(stderr, "figures: wrote Figures 8-12 into %s/\n", outdir);
+    fprintf(stderr, "figures: wrote Figures 6 and 8-12 into %s/\n", outdir);
     return CLI_OK;
 }
