@@ -38,11 +38,16 @@ const comp_cost_row comp_cost_table[] = {
 };
 const size_t comp_cost_rows = sizeof comp_cost_table / sizeof comp_cost_table[0];
 
-/* Sum of count x cost over the table, in thousandths of a cycle. */
-uint64_t comp_cost_mcycles(const machine_config *mc, const comp_counts *c) {
+#define NROWS (sizeof comp_cost_table / sizeof comp_cost_table[0])
+
+/* Sum of count x cost over the table, in thousandths of a cycle. The loop
+ * is unrolled so that the compiler folds the table's offsets into plain
+ * field loads: comp_charge runs this twice per triangle on every node. */
+static inline uint64_t cost_sum(const machine_config *mc, const comp_counts *c) {
     const char *cb = (const char *)c, *mb = (const char *)mc;
     uint64_t mcyc = 0;
-    for (size_t i = 0; i < comp_cost_rows; i++) {
+#pragma GCC unroll 32
+    for (size_t i = 0; i < NROWS; i++) {
         const comp_cost_row *r = &comp_cost_table[i];
         if (r->cost_off == FREE) continue;
         uint64_t n = *(const uint64_t *)(cb + r->count_off);
@@ -52,10 +57,15 @@ uint64_t comp_cost_mcycles(const machine_config *mc, const comp_counts *c) {
     return mcyc;
 }
 
+/* See compose.h. */
+uint64_t comp_cost_mcycles(const machine_config *mc, const comp_counts *c) {
+    return cost_sum(mc, c);
+}
+
 /* Charge what the node's counts gained since the last call. Called right
  * after each piece of work, so the node's clock follows its work. */
 void comp_charge(comp_node *cn) {
-    uint64_t total = comp_cost_mcycles(cn->sh->mc, &cn->cnt);
+    uint64_t total = cost_sum(cn->sh->mc, &cn->cnt);
     if (total > cn->charged_mc) nx_charge_mcycles(cn->nx, total - cn->charged_mc);
     cn->charged_mc = total;
 }

@@ -88,6 +88,7 @@ struct machine {
     net *net;
     nx_node *nodes;
     int n;
+    uint64_t ps_per_mc;         /* exact ps of a thousandth cycle, or 0   */
     const char *labels[MAX_STATES];
     int nlabels;
     nx_msg *live;
@@ -106,6 +107,9 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
     m->eng = eng;
     m->cfg = *cfg;
     m->me = (mesh){rows, cols};
+    uint64_t d = cfg->cpu.clock_hz <= UINT64_MAX / MACHINE_MCYCLES_PER_CYCLE
+                     ? cfg->cpu.clock_hz * MACHINE_MCYCLES_PER_CYCLE : 0;
+    m->ps_per_mc = d && 1000000000000ull % d == 0 ? 1000000000000ull / d : 0;
     m->net = net_create(eng, cfg, rows, cols);
     m->n = rows * cols;
     m->nodes = m->net ? calloc((size_t)m->n, sizeof *m->nodes) : NULL;
@@ -285,9 +289,19 @@ static void catch_up(nx_node *n) {
     if (sim_clock(n->proc) > sim_now(n->m->eng)) sim_sync(n->proc);
 }
 
+/* machine_mcycles_to_ps, without its 128-bit division when the clock
+ * makes a thousandth of a cycle a whole number of picoseconds (40 MHz: 25
+ * ps): then the rounded quotient is exactly mc times that number. Nodes
+ * convert a charge or two per triangle. */
+static inline sim_time mc_ps(const machine *m, uint64_t mc) {
+    if (m->ps_per_mc && mc <= (uint64_t)INT64_MAX / m->ps_per_mc)
+        return (sim_time)(mc * m->ps_per_mc);
+    return machine_mcycles_to_ps(&m->cfg, mc);
+}
+
 /* Charge NX software time. */
 static void nx_cpu(nx_node *n, machine_mcycles mc) {
-    sim_time ps = machine_mcycles_to_ps(&n->m->cfg, mc);
+    sim_time ps = mc_ps(n->m, mc);
     sim_charge(n->proc, ps);
     n->st.nx_cpu_ps += ps;
 }
@@ -576,12 +590,18 @@ static size_t complete_recv(nx_node *n, nx_msg *msg, void *buf, size_t maxbytes,
     return host;
 }
 
-/* A blocking receive: an arrived message, or post and wait for one. */
+/* A blocking receive: an arrived message, or post and wait for one. A
+ * NULL `why` stands for "crecv(TYPE)", written only when the call waits. */
 static size_t recv_blocking(nx_node *n, long type, int from, bool sys, void *buf,
                             size_t maxbytes, bool take, nx_call call, const char *why) {
     catch_up(n);
     nx_msg *msg = find_unexpected(n, type, from, sys, true);
     if (!msg) {
+        char text[64], t[32];
+        if (!why) {
+            snprintf(text, sizeof text, "crecv(%s)", type_text(type, t, sizeof t));
+            why = text;
+        }
         nx_req r = {0};
         r.kind = REQ_RECV;
         r.type = type;
@@ -602,17 +622,13 @@ static void check_recv_type(nx_node *n, long type, const char *call) {
 }
 
 size_t nx_crecv(nx_node *n, long type, void *buf, size_t maxbytes) {
-    char why[64], t[32];
     check_recv_type(n, type, "crecv");
-    snprintf(why, sizeof why, "crecv(%s)", type_text(type, t, sizeof t));
-    return recv_blocking(n, type, -1, false, buf, maxbytes, false, NX_CALL_CRECV, why);
+    return recv_blocking(n, type, -1, false, buf, maxbytes, false, NX_CALL_CRECV, NULL);
 }
 
 void *nx_crecv_take(nx_node *n, long type, size_t *host_bytes) {
-    char why[64], t[32];
     check_recv_type(n, type, "crecv");
-    snprintf(why, sizeof why, "crecv(%s)", type_text(type, t, sizeof t));
-    recv_blocking(n, type, -1, false, NULL, 0, true, NX_CALL_CRECV, why);
+    recv_blocking(n, type, -1, false, NULL, 0, true, NX_CALL_CRECV, NULL);
     return nx_take_payload(n, host_bytes);
 }
 
@@ -687,16 +703,18 @@ void nx_msgwait(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgwait");
     nx_cpu(n, n->m->cfg.nx.msgwait);
     catch_up(n);
-    char why[96], what[80];
-    req_text(r, id, what, sizeof what);
-    snprintf(why, sizeof why, "msgwait(%s)", what);
+    char why[96] = "", what[80];
+    if (!r->done) {   /* the text only matters to a wait */
+        req_text(r, id, what, sizeof what);
+        snprintf(why, sizeof why, "msgwait(%s)", what);
+    }
     wait_flag(n, &r->done, NX_CALL_MSGWAIT, why);
     finish_req(n, r, id, "msgwait");
 }
 
 int nx_iprobe(nx_node *n, long type) {
     check_recv_type(n, type, "iprobe");
-    sim_time cost = machine_mcycles_to_ps(&n->m->cfg, n->m->cfg.nx.probe);
+    sim_time cost = mc_ps(n->m, n->m->cfg.nx.probe);
     n->st.probes++;
     catch_up(n);
     nx_msg *msg = find_unexpected(n, type, -1, false, false);
@@ -756,7 +774,7 @@ void nx_gsync(nx_node *n) {
 /* ---- compute, states, memory ---------------------------------------- */
 
 void nx_charge_mcycles(nx_node *n, uint64_t mcycles) {
-    sim_time ps = machine_mcycles_to_ps(&n->m->cfg, mcycles);
+    sim_time ps = mc_ps(n->m, mcycles);
     sim_charge(n->proc, ps);
     n->st.compute_ps += ps;
 }

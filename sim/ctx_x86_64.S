@@ -3,7 +3,8 @@
  * void sim_ctx_swap(void **save, void *new_sp)
  *   Pushes the callee-saved registers (rbp rbx r12-r15) and the floating
  *   point control state (MXCSR, x87 control word), stores rsp in *save,
- *   loads new_sp and pops the same frame from it. Caller-saved registers
+ *   loads new_sp and pops the same frame from it (the control state is
+ *   loaded only where it differs from the current one). Caller-saved registers
  *   need no saving: the switch is an ordinary call for the compiler.
  *
  * sim_ctx_trampoline: where a fresh context "returns" to on its first
@@ -28,11 +29,21 @@ sim_ctx_swap:
         subq    $8, %rsp
         stmxcsr (%rsp)
         fnstcw  4(%rsp)
+        movq    %rsp, %rax
         movq    %rsp, (%rdi)
         movq    %rsi, %rsp
+        /* Load the control state only when it differs from the state
+         * left behind (it hardly ever does): fldcw and ldmxcsr are slow,
+         * a compare of what both frames hold gives the same state. */
+        movl    (%rsp), %ecx
+        cmpl    (%rax), %ecx
+        je      1f
         ldmxcsr (%rsp)
+1:      movzwl  4(%rsp), %ecx
+        cmpw    4(%rax), %cx
+        je      2f
         fldcw   4(%rsp)
-        addq    $8, %rsp
+2:      addq    $8, %rsp
         popq    %r15
         popq    %r14
         popq    %r13

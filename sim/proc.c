@@ -30,6 +30,13 @@ static void copy_why(sim_proc *p, const char *why)
     p->why[i] = 0;
 }
 
+/* Every stack is mapped this much larger than asked, and a process starts
+ * its frames up to this far below the top (its "colour", by index), so
+ * that the hot tops of hundreds of stacks, whose mappings lie a fixed
+ * stride apart, do not all fall into the same few cache sets. */
+#define STACK_COLOUR_SPAN ((size_t)16 * 1024)
+#define STACK_COLOUR_STEP ((size_t)17 * 64)   /* 17 is odd: all 256 lines */
+
 /* Take a stack for a starting process: a finished process's if one is
  * free, a new mapping otherwise. Exits 1 when the mapping fails. */
 static void take_stack(sim_engine *eng, sim_proc *p)
@@ -37,11 +44,21 @@ static void take_stack(sim_engine *eng, sim_proc *p)
     if (eng->npool > 0) {
         p->stack = eng->pool[--eng->npool];
         sim_stack_reset(&p->stack);
-    } else if (!sim_stack_alloc(&p->stack, eng->cfg.stack_bytes)) {
+    } else if (!sim_stack_alloc(&p->stack,
+                                eng->cfg.stack_bytes + STACK_COLOUR_SPAN)) {
         sim_fatal("cannot map a %zu byte stack for process '%s'",
                   eng->cfg.stack_bytes, p->name);
     }
+    p->stack.asked = eng->cfg.stack_bytes;
     p->stack.owner = p->name;
+}
+
+/* Usable bytes of p's stack below its colour offset: at least the size
+ * the configuration asked for. */
+static size_t coloured_size(const sim_proc *p)
+{
+    size_t colour = (size_t)p->index * STACK_COLOUR_STEP % STACK_COLOUR_SPAN;
+    return p->stack.size - colour;
 }
 
 /* Return a finished process's stack to the pool. */
@@ -98,7 +115,7 @@ void sim_ev_start(sim_engine *eng, void *arg, uint64_t data)
     (void)data;
     sim_proc *p = arg;
     take_stack(eng, p);
-    sim_ctx_make(&p->ctx, p->stack.lo, p->stack.size, proc_main, p);
+    sim_ctx_make(&p->ctx, p->stack.lo, coloured_size(p), proc_main, p);
     resume(eng, p);
 }
 

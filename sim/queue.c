@@ -164,12 +164,33 @@ bool sim_queue_cancel(sim_queue *q, sim_event_id id)
     return true;
 }
 
-/* Remove the root, refilling the hole with the last entry. */
+/* Remove the root, refilling the hole with the last entry. The hole
+ * first walks down to a leaf along the smaller children, then the last
+ * entry (usually among the latest, so it belongs near the bottom) moves up
+ * from there: fewer comparisons than sifting it down from the root, and
+ * the same heap order (the result is a valid heap of the same keys; which
+ * key is on top never depends on the layout, since keys are unique). */
 static inline void remove_root(sim_queue *q)
 {
     uint32_t n = --q->n;
-    if (n > 0)
-        sift_down(q->heap, n, 0, q->heap[n]);
+    if (n == 0)
+        return;
+    sim_qkey *h = q->heap;
+    sim_qkey last = h[n];
+    uint32_t i = 0;
+    for (;;) {
+        uint32_t c = D * i + 1;
+        if (c >= n)
+            break;
+        uint32_t best = c;
+        uint32_t end = c + D < n ? c + D : n;
+        for (uint32_t j = c + 1; j < end; j++)
+            if (key_less(&h[j], &h[best]))
+                best = j;
+        h[i] = h[best];
+        i = best;
+    }
+    sift_up(h, i, last);
 }
 
 /* The earliest live key, or NULL. */
