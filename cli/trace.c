@@ -452,7 +452,7 @@ int trace_write(trace *t, const comp_result *res, const char *label, const char 
     }
     size_t k = 0;
     for (int c = 0; c < NCAT; c++)
-        if (keep[c]) {
+        if (keep[c] && t->cat[c].n) {
             memcpy(all + k, t->cat[c].v, t->cat[c].n * sizeof *all);
             k += t->cat[c].n;
         }
