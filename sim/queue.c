@@ -15,6 +15,13 @@ static inline bool key_less(const sim_qkey *a, const sim_qkey *b)
     return a->t < b->t || (a->t == b->t && a->seq < b->seq);
 }
 
+/* The same order as one 128-bit number: time (never negative: events are
+ * scheduled at or after now, which starts at 0) above seq. */
+static inline unsigned __int128 wide_key(const sim_qkey *k)
+{
+    return (unsigned __int128)(uint64_t)k->t << 64 | k->seq;
+}
+
 static void *xrealloc(void *p, size_t n)
 {
     void *r = realloc(p, n);
@@ -183,10 +190,21 @@ static inline void remove_root(sim_queue *q)
         if (c >= n)
             break;
         uint32_t best = c;
-        uint32_t end = c + D < n ? c + D : n;
-        for (uint32_t j = c + 1; j < end; j++)
-            if (key_less(&h[j], &h[best]))
-                best = j;
+        if (c + D <= n) {
+            /* a full family: pick the smallest child without branches
+             * (which child wins is random, so branches mispredict) */
+            unsigned __int128 bk = wide_key(&h[c]);
+            for (uint32_t j = c + 1; j < c + D; j++) {
+                unsigned __int128 k = wide_key(&h[j]);
+                bool lt = k < bk;
+                best = lt ? j : best;
+                bk = lt ? k : bk;
+            }
+        } else {
+            for (uint32_t j = c + 1; j < n; j++)
+                if (key_less(&h[j], &h[best]))
+                    best = j;
+        }
         h[i] = h[best];
         i = best;
     }
