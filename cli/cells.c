@@ -44,7 +44,7 @@ static void run_one(const cli_cell *c, int index, const machine_config *mc,
     char err[512] = "";
     o->status = comp_run(&cfg, &r, NULL, err, sizeof err);
     if (o->status != COMP_OK) {
-        snprintf(o->note, sizeof o->note, "%s", err);
+        snprintf(o->note, sizeof o->note, "%.200s", err);
         return;
     }
     o->fits = r.fits;

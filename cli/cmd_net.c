@@ -6,7 +6,8 @@
  * pingpong: two nodes H hops apart in a row bounce a message of each size
  * (csend then crecv); the one-way time is half the round trip. exchange:
  * every node of each row sends N bytes to every other node of its row at
- * once (isend), receives theirs (crecv), then the same along the columns;
+ * once (irecv posted first, isend, msgdone then msgwait), then the same
+ * along the columns;
  * per phase, the time from the first start to the last receive and the
  * effective bandwidth. The machine file is found as machine_config_find
  * says (--machine, $DELTASIM_MACHINE, next to the executable, ./machine).
@@ -204,19 +205,25 @@ typedef struct exchange {
     sim_time *start[2], *end[2];    /* per phase, per node */
 } exchange;
 
-/* Send `bytes` to every other member of a ring of k nodes (this one at
- * position pos, member j at rank_of(j)), then receive theirs. */
+/* Exchange `bytes` with every other member of a ring of k nodes (this one
+ * at position pos, member j at rank_of(j)), as an NX program overlapping
+ * its messages would: post a receive for each partner first (irecv), send
+ * to each (isend), then test each receive and then each send once with
+ * msgdone, waiting with msgwait for those not yet complete. */
 static void ring_exchange(nx_node *me, uint64_t bytes, int k, int pos, long type,
                           bool along_row) {
-    long ids[64];
-    int sent = 0;
+    long sids[64], rids[64];
+    int n = 0;
+    for (int j = 1; j < k; j++) rids[j - 1] = nx_irecv(me, type, NULL, 0);
     for (int j = 1; j < k; j++) {
         int q = (pos + j) % k;
         int dest = along_row ? nx_node_at(me, nx_myrow(me), q) : nx_node_at(me, q, nx_mycol(me));
-        ids[sent++] = nx_isendx(me, type, NULL, 0, bytes, dest, NX_COPY);
+        sids[n++] = nx_isendx(me, type, NULL, 0, bytes, dest, NX_COPY);
     }
-    for (int j = 1; j < k; j++) nx_crecv(me, type, NULL, 0);
-    for (int i = 0; i < sent; i++) nx_msgwait(me, ids[i]);
+    for (int j = 0; j < k - 1; j++)
+        if (!nx_msgdone(me, rids[j])) nx_msgwait(me, rids[j]);
+    for (int i = 0; i < n; i++)
+        if (!nx_msgdone(me, sids[i])) nx_msgwait(me, sids[i]);
 }
 
 static void exchange_node(nx_node *me, void *arg) {
