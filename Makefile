@@ -58,28 +58,37 @@ LIB_A     = $(BUILD)/libdeltasim.a
 all: deltasim
 
 deltasim: $(BUILD)/deltasim
-	cp $< $@
+	@cp $< $@
 
 $(BUILD)/deltasim: $(CLI_OBJ) $(LIB_A)
-	$(CC) -o $@ $(CLI_OBJ) $(LIB_A) $(LDLIBS)
+	$(if $(Q),@echo "  LINK    $@")
+	$(Q)$(CC) -o $@ $(CLI_OBJ) $(LIB_A) $(LDLIBS)
 
 $(LIB_A): $(LIB_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(if $(Q),@echo "  AR      $@")
+	$(Q)ar rcs $@ $^
+
+# Compile lines are short unless V=1.
+Q := $(if $(V),,@)
 
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+	$(if $(Q),@echo "  CC      $(BUILD)/$*.o")
+	$(Q)$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
 $(BUILD)/%.o: %.S
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+	$(if $(Q),@echo "  AS      $(BUILD)/$*.o")
+	$(Q)$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
 $(BUILD)/unit_tests: $(UNIT_OBJ) $(LIB_A)
-	$(CC) -o $@ $(UNIT_OBJ) $(LIB_A) $(LDLIBS) -lcriterion
+	$(if $(Q),@echo "  LINK    $@")
+	$(Q)$(CC) -o $@ $(UNIT_OBJ) $(LIB_A) $(LDLIBS) -lcriterion
 
 $(BUILD)/bench_%: $(BUILD)/tests/bench/bench_%.o $(LIB_A)
-	$(CC) -o $@ $< $(LIB_A) $(LDLIBS)
+	$(if $(Q),@echo "  LINK    $@")
+	$(Q)$(CC) -o $@ $< $(LIB_A) $(LDLIBS)
 
 -include $(shell find build -name '*.d' 2>/dev/null)
 
