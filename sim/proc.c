@@ -32,10 +32,12 @@ static void copy_why(sim_proc *p, const char *why)
 
 /* Every stack is mapped this much larger than asked, and a process starts
  * its frames up to this far below the top (its "colour", by index), so
- * that the hot tops of hundreds of stacks, whose mappings lie a fixed
- * stride apart, do not all fall into the same few cache sets. */
-#define STACK_COLOUR_SPAN ((size_t)16 * 1024)
-#define STACK_COLOUR_STEP ((size_t)17 * 64)   /* 17 is odd: all 256 lines */
+ * that the hot tops of hundreds of stacks, which all sit at the same
+ * offset in their pages, do not all fall into the same few cache sets
+ * (the set is chosen by the address bits inside a page). Less than a page,
+ * so that a stack touches at most one page more. */
+#define STACK_COLOUR_SPAN ((size_t)4096)
+#define STACK_COLOUR_STEP ((size_t)17 * 64)   /* 17 is odd: all 64 lines */
 
 /* Take a stack for a starting process: a finished process's if one is
  * free, a new mapping otherwise. Exits 1 when the mapping fails. */
