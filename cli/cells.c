@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/cells.h"
+#include "cli/cli.h"
 #include "compose/compose.h"
 
 #define MAX_JOBS 64
@@ -16,6 +17,7 @@
 /* What a worker sends back for one cell. */
 typedef struct cell_out {
     int index, status;
+    int rows, cols;
     bool fits;
     size_t ntris;
     sim_time frame_ps, render_ps, compose_ps, idle_ps;
@@ -39,6 +41,7 @@ static void run_one(const cli_cell *c, int index, const machine_config *mc,
     comp_config cfg = {
         .s = c->s, .mc = mc, .rows = rows, .cols = cols,
         .scheme = c->scheme, .deal = c->deal,
+        .width = c->width, .height = c->height, .opt = c->opt,
     };
     comp_result r;
     char err[512] = "";
@@ -47,6 +50,8 @@ static void run_one(const cli_cell *c, int index, const machine_config *mc,
         snprintf(o->note, sizeof o->note, "%.200s", err);
         return;
     }
+    o->rows = rows;
+    o->cols = cols;
     o->fits = r.fits;
     o->ntris = r.ntris;
     o->frame_ps = r.frame_ps;
@@ -65,6 +70,10 @@ static void run_one(const cli_cell *c, int index, const machine_config *mc,
 /* Copy a worker's summary into its cell. */
 static void store(cli_cell *c, const cell_out *o) {
     c->status = o->status;
+    if (o->rows) {
+        c->rows = o->rows;
+        c->cols = o->cols;
+    }
     c->fits = o->fits;
     c->ntris = o->ntris;
     c->frame_ps = o->frame_ps;
@@ -219,5 +228,5 @@ int cli_run_cells(cli_cell *cells, int n, const machine_config *mc, int jobs,
 /* Triangles per second of a cell that ran and fits. */
 double cli_cell_rate(const cli_cell *c) {
     if (c->status || !c->fits || c->frame_ps <= 0) return 0.0;
-    return (double)c->ntris / ((double)c->frame_ps * 1e-12);
+    return (double)c->ntris / cli_seconds(c->frame_ps);
 }

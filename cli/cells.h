@@ -12,6 +12,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "compose/compose.h"
 #include "machine/config.h"
 #include "scenes/scene.h"
 #include "sim/sim.h"
@@ -23,6 +24,8 @@ typedef struct cli_cell {
     const char *scheme;
     int procs, rows, cols;      /* rows/cols 0: the machine's default      */
     int deal;
+    int width, height;          /* image size; 0, 0: the scene's view      */
+    comp_options opt;           /* scheme parameters; zero: defaults       */
     /* outputs */
     int status;                 /* 0 ok, else a COMP_* failure             */
     bool fits;

@@ -8,6 +8,7 @@
 #ifndef CLI_H
 #define CLI_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "scenes/scene.h"
@@ -19,6 +20,10 @@ typedef struct cli_command {
     int (*run)(int argc, char **argv);   /* argv[0] is the command name */
     const char *synopsis;
 } cli_command;
+
+/* Simulated picoseconds as seconds, the one conversion every output uses
+ * (so that `run --json`, `sweep` and `table2` print the same bits). */
+static inline double cli_seconds(int64_t ps) { return (double)ps / 1e12; }
 
 /* Print "deltasim: <message>" to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

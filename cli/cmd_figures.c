@@ -53,8 +53,9 @@ static void from_run(t2_run *t, fig_data *d) {
         for (int ki = 0; ki < T2_NSCHEMES; ki++)
             for (int pi = 0; pi < PAPER_NPROCS; pi++) {
                 const cli_cell *c = t2_cell(t, si, ki, pi);
-                d->c[si][ki][pi] = (fig_cell){c->fits, c->frame_ps * 1e-12,
-                                              c->render_ps * 1e-12, c->compose_ps * 1e-12};
+                d->c[si][ki][pi] = (fig_cell){c->fits, cli_seconds(c->frame_ps),
+                                              cli_seconds(c->render_ps),
+                                              cli_seconds(c->compose_ps)};
             }
 }
 

@@ -93,7 +93,7 @@ static void json_string(const char *s) {
 }
 
 /* A full-precision seconds value for JSON. */
-static double seconds(sim_time ps) { return (double)ps / 1e12; }
+static double seconds(sim_time ps) { return cli_seconds(ps); }
 
 /* Run the engine; on anything but done, print the report and fail. */
 static int run_machine(machine *m, nx_program prog, void *arg) {

@@ -41,7 +41,7 @@ static void usage(FILE *f) {
 }
 
 /* Seconds of a picosecond count. */
-static double secs(sim_time ps) { return (double)ps / 1e12; }
+static double secs(sim_time ps) { return cli_seconds(ps); }
 
 /* Print the --json object. */
 static void print_json(const scene *s, const char *scheme, const comp_result *r,

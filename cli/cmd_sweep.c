@@ -1,6 +1,5 @@
 /* cmd_sweep.c: `deltasim sweep`: a grid of simulated frames, schemes x
- * processor counts, each cell in its own child process (fork), a few at a
- * time.
+ * processor counts, run by a few worker processes (cli/cells.h).
  *
  *   deltasim sweep SCENE [scene options] --schemes a,b --procs 8,16,...
  *                  [--machine F] [--csv F] [--jobs N] [frame options]
@@ -15,24 +14,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli/cells.h"
 #include "cli/cli.h"
 #include "cli/run_common.h"
 
 #define MAX_LIST 64
-
-/* One cell's outcome, passed from the child through a pipe. */
-typedef struct cell {
-    int scheme;              /* index into the scheme list */
-    int procs, rows, cols;
-    int status;              /* COMP_OK, COMP_BAD_INPUT, COMP_FAILED */
-    int fits;
-    double tri_per_s, frame_s, render_s, compose_s, idle_s, wall_s;
-    unsigned long long messages, bytes;
-    char err[512];
-} cell;
 
 /* Print the usage lines to f. */
 static void usage(FILE *f) {
@@ -57,31 +45,9 @@ static int split(char *s, char **items) {
     return n;
 }
 
-/* Run one cell in this (child) process. */
-static void run_cell(const scene *s, const machine_config *mc, const cli_frame_opts *fo,
-                     const char *scheme, int deal, cell *c) {
-    comp_config cc = {.s = s, .mc = mc, .rows = c->rows, .cols = c->cols, .scheme = scheme,
-                      .deal = deal, .opt = fo->opt};
-    cli_frame_size(fo, s, &cc.width, &cc.height);
-    comp_result r;
-    double t0 = cli_host_seconds();
-    c->status = comp_run(&cc, &r, NULL, c->err, sizeof c->err);
-    c->wall_s = cli_host_seconds() - t0;
-    if (c->status != COMP_OK) return;
-    c->frame_s = (double)r.frame_ps / 1e12;
-    c->tri_per_s = r.frame_ps ? (double)r.ntris / c->frame_s : 0;
-    c->render_s = (double)r.render_ps / 1e12;
-    c->compose_s = (double)r.compose_ps / 1e12;
-    c->idle_s = (double)r.idle_ps / 1e12;
-    c->messages = r.messages;
-    c->bytes = r.bytes;
-    c->fits = r.fits;
-    comp_result_free(&r);
-}
-
 /* Write the CSV to path atomically; 0 or -1 (message printed). */
-static int write_csv(const char *path, const char *scene_name, char **schemes,
-                     const cell *cells, int ncells) {
+static int write_csv(const char *path, const char *scene_name, const cli_cell *cells,
+                     int ncells) {
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
     FILE *f = fopen(tmp, "w");
@@ -92,10 +58,12 @@ static int write_csv(const char *path, const char *scene_name, char **schemes,
     fprintf(f, "scene,scheme,procs,mesh,tri_per_s,frame_s,render_s,compose_s,idle_s,"
                "messages,bytes,fits\n");
     for (int i = 0; i < ncells; i++) {
-        const cell *c = &cells[i];
+        const cli_cell *c = &cells[i];
         fprintf(f, "%s,%s,%d,%dx%d,%.17g,%.17g,%.17g,%.17g,%.17g,%llu,%llu,%s\n", scene_name,
-                schemes[c->scheme], c->procs, c->rows, c->cols, c->tri_per_s, c->frame_s,
-                c->render_s, c->compose_s, c->idle_s, c->messages, c->bytes,
+                c->scheme, c->procs, c->rows, c->cols, cli_cell_rate(c),
+                cli_seconds(c->frame_ps), cli_seconds(c->render_ps),
+                cli_seconds(c->compose_ps), cli_seconds(c->idle_ps),
+                (unsigned long long)c->messages, (unsigned long long)c->bytes,
                 c->fits ? "true" : "false");
     }
     if (fclose(f) || rename(tmp, path)) {
@@ -171,7 +139,7 @@ int cmd_sweep(int argc, char **argv) {
         return CLI_USAGE;
     }
     int ncells = ns * np;
-    cell *cells = calloc((size_t)ncells, sizeof *cells);
+    cli_cell *cells = calloc((size_t)ncells, sizeof *cells);
     if (!cells) {
         cli_error("sweep: out of memory");
         return CLI_INTERNAL;
@@ -179,7 +147,7 @@ int cmd_sweep(int argc, char **argv) {
     /* check every cell before running any */
     for (int si = 0; si < ns; si++)
         for (int pi = 0; pi < np; pi++) {
-            cell *c = &cells[si * np + pi];
+            cli_cell *c = &cells[si * np + pi];
             char *end;
             long p = strtol(plist[pi], &end, 10);
             if (!*plist[pi] || *end || p < 1 || p > INT_MAX) {
@@ -188,7 +156,7 @@ int cmd_sweep(int argc, char **argv) {
                 free(cells);
                 return CLI_USAGE;
             }
-            c->scheme = si;
+            c->scheme = schemes[si];
             c->procs = (int)p;
             if (machine_choose_shape(&mc, c->procs, NULL, &c->rows, &c->cols, err, sizeof err) ||
                 !comp_scheme_accepts(schemes[si], c->rows, c->cols, err, sizeof err)) {
@@ -203,103 +171,39 @@ int cmd_sweep(int argc, char **argv) {
         free(cells);
         return CLI_USAGE;
     }
-    int deal = scene_deal_granularity(&so);
-    fflush(NULL);
-
-    /* a child per cell, at most `jobs` at a time */
-    pid_t *pids = calloc((size_t)ncells, sizeof *pids);
-    int *fds = calloc((size_t)ncells, sizeof *fds);
-    int next = 0, running = 0, done = 0, failed = 0;
-    if (!pids || !fds) {
-        cli_error("sweep: out of memory");
-        return CLI_INTERNAL;
+    for (int i = 0; i < ncells; i++) {
+        cells[i].s = &s;
+        cells[i].scene_name = s.name;
+        cells[i].deal = scene_deal_granularity(&so);
+        cells[i].opt = fo.opt;
+        cli_frame_size(&fo, &s, &cells[i].width, &cells[i].height);
     }
-    while (done < ncells) {
-        while (running < jobs && next < ncells) {
-            int pfd[2];
-            if (pipe(pfd)) {
-                cli_error("sweep: pipe: %s", strerror(errno));
-                return CLI_INTERNAL;
-            }
-            pid_t pid = fork();
-            if (pid < 0) {
-                cli_error("sweep: fork: %s", strerror(errno));
-                return CLI_INTERNAL;
-            }
-            if (pid == 0) {
-                close(pfd[0]);
-                cell *c = &cells[next];
-                run_cell(&s, &mc, &fo, schemes[c->scheme], deal, c);
-                const char *p = (const char *)c;
-                size_t left = sizeof *c;
-                while (left) {
-                    ssize_t w = write(pfd[1], p, left);
-                    if (w <= 0) _exit(3);
-                    p += w;
-                    left -= (size_t)w;
-                }
-                _exit(0);
-            }
-            close(pfd[1]);
-            pids[next] = pid;
-            fds[next] = pfd[0];
-            next++;
-            running++;
-        }
-        int wst;
-        pid_t pid = wait(&wst);
-        if (pid < 0) {
-            cli_error("sweep: wait: %s", strerror(errno));
-            return CLI_INTERNAL;
-        }
-        int k;
-        for (k = 0; k < next && pids[k] != pid; k++) {}
-        if (k == next) continue;
-        running--;
-        done++;
-        cell got;
-        size_t have = 0;
-        char *p = (char *)&got;
-        ssize_t n;
-        while (have < sizeof got && (n = read(fds[k], p + have, sizeof got - have)) > 0)
-            have += (size_t)n;
-        close(fds[k]);
-        cell *c = &cells[k];
-        if (have != sizeof got || !WIFEXITED(wst) || WEXITSTATUS(wst) != 0) {
-            snprintf(c->err, sizeof c->err, "the child process died (status %d)", wst);
-            c->status = COMP_FAILED;
-        } else {
-            *c = got;
-        }
-        if (c->status != COMP_OK) {
-            failed++;
-            fprintf(stderr, "sweep: [%d/%d] %s P=%d: failed: %s\n", done, ncells,
-                    schemes[c->scheme], c->procs, c->err);
-        } else {
-            fprintf(stderr, "sweep: [%d/%d] %s P=%d (%dx%d): %.0f triangles/s%s, host %.2f s\n",
-                    done, ncells, schemes[c->scheme], c->procs, c->rows, c->cols,
-                    c->tri_per_s, c->fits ? "" : " (does not fit)", c->wall_s);
-        }
-    }
-    free(pids);
-    free(fds);
     int rc = CLI_OK;
-    if (failed) {
+    if (cli_run_cells(cells, ncells, &mc, jobs, "sweep: ", false)) {
+        int failed = 0;
+        for (int i = 0; i < ncells; i++)
+            if (cells[i].status) {
+                failed++;
+                cli_error("sweep: %s P=%d: failed: %s", cells[i].scheme, cells[i].procs,
+                          cells[i].note);
+            }
         cli_error("sweep: %d of %d cells failed; no results written", failed, ncells);
         rc = CLI_INTERNAL;
     } else if (csv) {
-        if (write_csv(csv, s.name, schemes, cells, ncells)) rc = CLI_INTERNAL;
+        if (write_csv(csv, s.name, cells, ncells)) rc = CLI_INTERNAL;
     } else {
         printf("%-8s %6s %7s %14s %12s %12s %12s %12s %9s %12s %5s\n", "scheme", "procs", "mesh",
                "tri_per_s", "frame_s", "render_s", "compose_s", "idle_s", "messages", "bytes",
                "fits");
         for (int i = 0; i < ncells; i++) {
-            const cell *c = &cells[i];
+            const cli_cell *c = &cells[i];
             char mesh[24];
             snprintf(mesh, sizeof mesh, "%dx%d", c->rows, c->cols);
             printf("%-8s %6d %7s %14.0f %12.6f %12.6f %12.6f %12.6f %9llu %12llu %5s\n",
-                   schemes[c->scheme], c->procs, mesh, c->tri_per_s, c->frame_s, c->render_s,
-                   c->compose_s, c->idle_s, c->messages, c->bytes, c->fits ? "yes" : "no");
+                   c->scheme, c->procs, mesh, cli_cell_rate(c), cli_seconds(c->frame_ps),
+                   cli_seconds(c->render_ps), cli_seconds(c->compose_ps),
+                   cli_seconds(c->idle_ps), (unsigned long long)c->messages,
+                   (unsigned long long)c->bytes, c->fits ? "yes" : "no");
         }
     }
     free(cells);

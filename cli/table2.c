@@ -147,7 +147,7 @@ void t2_print_markdown(t2_run *t, FILE *f) { print_table(t, f, true); }
 /* Print a time column: seconds at full precision, empty if it does not
  * fit. */
 static void time_col(FILE *f, const cli_cell *c, sim_time ps) {
-    if (c->fits) fprintf(f, ",%.17g", (double)ps * 1e-12);
+    if (c->fits) fprintf(f, ",%.17g", cli_seconds(ps));
     else fputc(',', f);
 }
 

@@ -17,7 +17,8 @@ run_unit() {   # label binary
     local label=$1 bin=$2 out rc line
     if [ ! -x "$bin" ]; then echo "$label: $bin missing"; failed=$((failed + 1)); return; fi
     echo "== $label ($bin)"
-    out=$("$bin" --jobs 2 2>&1); rc=$?
+    out=$(LSAN_OPTIONS="suppressions=$top/tests/lsan.supp:print_suppressions=0" \
+          "$bin" --jobs 2 2>&1); rc=$?
     line=$(printf '%s\n' "$out" | grep 'Synthesis:' | tail -1)
     printf '%s\n' "$out" | grep -E 'FAIL|CRASH|Assertion|ERROR|runtime error' | head -40
     echo "$line"
