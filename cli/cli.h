@@ -34,6 +34,10 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * not a scene option, -1 after printing an error for a bad value. */
 int cli_scene_option(scene_options *o, int argc, char **argv, int *i);
 extern const char cli_scene_usage[];
+/* A word of `cmd`'s command line that is none of its options: the SCENE
+ * (stored in o->source), or an error printed for an unknown option or a
+ * second scene. Returns 0, or -1 after the message. */
+int cli_scene_word(scene_options *o, const char *cmd, const char *word);
 
 /* The subcommands. */
 int cmd_scene(int argc, char **argv);

@@ -108,15 +108,9 @@ int cmd_render(int argc, char **argv) {
                 if (a[2] == 'w') width = n;
                 else height = n;
             }
-        } else if (a[0] == '-' && a[1] != '\0') {
-            cli_error("render: unknown option '%s'", a);
+        } else if (cli_scene_word(&o, "render", a)) {
             usage(stderr);
             return CLI_USAGE;
-        } else if (o.source) {
-            cli_error("render: expected one SCENE, found '%s' after '%s'", a, o.source);
-            return CLI_USAGE;
-        } else {
-            o.source = a;
         }
         i++;
     }

@@ -215,15 +215,9 @@ int cmd_run(int argc, char **argv) {
                     return CLI_USAGE;
                 }
             } else png_out = v;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            cli_error("run: unknown option '%s'", a);
+        } else if (cli_scene_word(&so, "run", a)) {
             usage(stderr);
             return CLI_USAGE;
-        } else if (so.source) {
-            cli_error("run: expected one SCENE, found '%s' after '%s'", a, so.source);
-            return CLI_USAGE;
-        } else {
-            so.source = a;
         }
         i++;
     }

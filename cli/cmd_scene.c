@@ -107,15 +107,9 @@ int cmd_scene(int argc, char **argv) {
                 return CLI_USAGE;
             }
             nff_out = argv[++i];
-        } else if (a[0] == '-' && a[1] != '\0') {
-            cli_error("scene: unknown option '%s'", a);
+        } else if (cli_scene_word(&o, "scene", a)) {
             usage(stderr);
             return CLI_USAGE;
-        } else if (o.source) {
-            cli_error("scene: expected one SCENE, found '%s' after '%s'", a, o.source);
-            return CLI_USAGE;
-        } else {
-            o.source = a;
         }
         i++;
     }

@@ -109,15 +109,9 @@ int cmd_sweep(int argc, char **argv) {
                 }
                 jobs = (int)j;
             }
-        } else if (a[0] == '-' && a[1] != '\0') {
-            cli_error("sweep: unknown option '%s'", a);
+        } else if (cli_scene_word(&so, "sweep", a)) {
             usage(stderr);
             return CLI_USAGE;
-        } else if (so.source) {
-            cli_error("sweep: expected one SCENE, found '%s' after '%s'", a, so.source);
-            return CLI_USAGE;
-        } else {
-            so.source = a;
         }
         i++;
     }

@@ -80,3 +80,17 @@ int cli_scene_option(scene_options *o, int argc, char **argv, int *i) {
     *i += used;
     return 1;
 }
+
+/* Take a non-option word as the scene; see cli.h. */
+int cli_scene_word(scene_options *o, const char *cmd, const char *word) {
+    if (word[0] == '-' && word[1] != '\0') {
+        cli_error("%s: unknown option '%s'", cmd, word);
+        return -1;
+    }
+    if (o->source) {
+        cli_error("%s: expected one SCENE, found '%s' after '%s'", cmd, word, o->source);
+        return -1;
+    }
+    o->source = word;
+    return 0;
+}
