@@ -72,5 +72,5 @@ for c in "${configs[@]}"; do
         "$result" >>"$outroot/table"
 done
 cat "$outroot/table"
-echo "$(grep -c '^ok ' "$RESULTS") passed, $(grep -c '^FAIL ' "$RESULTS") failed (golden-all)"
+echo "golden-all: $(grep -c '^ok ' "$RESULTS") passed, $(grep -c '^FAIL ' "$RESULTS") failed"
 exit $status
