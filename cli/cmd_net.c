@@ -129,6 +129,8 @@ static void pingpong_node(nx_node *me, void *arg) {
     }
 }
 
+/* Run `net pingpong`: one-way time per size; exit status per cli.h (2 for
+ * a bad option or machine file, 1 when a run fails). */
 static int cmd_pingpong(int argc, char **argv) {
     const char *machine_path = NULL;
     bool json = false;
@@ -226,6 +228,8 @@ static void ring_exchange(nx_node *me, uint64_t bytes, int k, int pos, long type
         if (!nx_msgdone(me, sids[i])) nx_msgwait(me, sids[i]);
 }
 
+/* Each node's program: after a gsync, the row exchange, then after another
+ * the column one, recording its start and end clock of each phase. */
 static void exchange_node(nx_node *me, void *arg) {
     exchange *x = arg;
     int r = nx_mynode(me);
@@ -238,6 +242,8 @@ static void exchange_node(nx_node *me, void *arg) {
     }
 }
 
+/* Run `net exchange`: time and bandwidth per phase; exit status per cli.h
+ * (2 for a bad option or machine file, 1 when a run fails). */
 static int cmd_exchange(int argc, char **argv) {
     const char *machine_path = NULL, *mesh_text = NULL, *procs_text = NULL;
     const char *bytes_text = NULL;

@@ -25,11 +25,13 @@ int links_capture(links *l, const net *n) {
     return 0;
 }
 
+/* Free the statistics of links_capture (l stays safe to free again). */
 void links_free(links *l) {
     free(l->ch);
     l->ch = NULL;
 }
 
+/* "bytes" or "busy" into *m; -1 for anything else (see links.h). */
 int links_metric_parse(const char *s, links_metric *m) {
     if (!strcmp(s, "bytes")) *m = LINKS_BYTES;
     else if (!strcmp(s, "busy")) *m = LINKS_BUSY;
@@ -37,6 +39,7 @@ int links_metric_parse(const char *s, links_metric *m) {
     return 0;
 }
 
+/* Number of channels between neighbours of a rows x cols mesh. */
 int links_count(int rows, int cols) {
     return 2 * rows * (cols - 1) + 2 * cols * (rows - 1);
 }

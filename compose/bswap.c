@@ -111,6 +111,7 @@ static int bswap_check(int rows, int cols, char *err, size_t n) {
 /* Position of a record in row-major order. */
 static inline int64_t pos(const rast_pixel *p, int w) { return (int64_t)p->y * w + p->x; }
 
+/* Whether a record lies in r (x1 and y1 exclusive). */
 static inline bool inside(const rast_pixel *p, rect r) {
     return p->x >= r.x0 && p->x < r.x1 && p->y >= r.y0 && p->y < r.y1;
 }

@@ -36,6 +36,7 @@ void comp_scratch_return(comp_node *cn) {
 static int owner_col(int owner, const void *arg) {
     return owner % *(const int *)arg;
 }
+/* Owner -> its row; arg points at the number of columns. */
 static int owner_row(int owner, const void *arg) {
     return owner / *(const int *)arg;
 }

@@ -215,6 +215,7 @@ static int packet_count(const net *n, uint64_t bytes) {
     return c > (uint64_t)INT32_MAX ? INT32_MAX : (int)c;
 }
 
+/* Bytes of payload in packet i of the `count` (packet_count) of a transfer. */
 static uint64_t packet_payload(const net *n, uint64_t bytes, int i, int count) {
     uint64_t pb = n->cfg.net.packet_bytes;
     if (count == 1) return bytes;

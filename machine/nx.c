@@ -186,33 +186,44 @@ void machine_spawn_node(machine *m, int rank, nx_program prog, void *arg) {
     n->proc = sim_spawn(m->eng, name, node_body, n, 0);
 }
 
+/* Spawn prog on every node (nx.h); a node already spawned keeps its own. */
 void machine_spawn(machine *m, nx_program prog, void *arg) {
     for (int i = 0; i < m->n; i++) machine_spawn_node(m, i, prog, arg);
 }
 
+/* Spawn prog everywhere and run the engine; returns sim_run's status. */
 sim_status machine_run(machine *m, nx_program prog, void *arg) {
     machine_spawn(m, prog, arg);
     return sim_run(m->eng);
 }
 
+/* The machine's own copy of the configuration. */
 const machine_config *machine_cfg(const machine *m) { return &m->cfg; }
+/* The partition's shape. */
 const mesh *machine_mesh(const machine *m) { return &m->me; }
+/* Number of nodes in the partition. */
 int machine_nodes(const machine *m) { return m->n; }
+/* The engine the machine runs on. */
 sim_engine *machine_engine(const machine *m) { return m->eng; }
+/* The machine's network (for its channel statistics). */
 const net *machine_net(const machine *m) { return m->net; }
+/* The node of a rank, or NULL outside the partition. */
 nx_node *machine_node(machine *m, int rank) {
     return rank >= 0 && rank < m->n ? &m->nodes[rank] : NULL;
 }
 
 /* ---- results -------------------------------------------------------- */
 
+/* The name of a call ("csend", ...), or "?" for an unknown one. */
 const char *nx_call_name(nx_call c) {
     static const char *const names[] = {"csend", "crecv", "msgwait", "gsync"};
     return (unsigned)c < NX_NCALLS ? names[c] : "?";
 }
 
+/* A node's counters, owned by the machine. */
 const nx_stats *nx_node_stats(const nx_node *n) { return &n->st; }
 
+/* Whether no node's memory peak went above node_bytes. */
 bool machine_fits(const machine *m) {
     for (int i = 0; i < m->n; i++)
         if (m->nodes[i].st.mem_peak > m->cfg.mem.node_bytes) return false;
@@ -237,6 +248,7 @@ int machine_fit_report(const machine *m, char *buf, size_t len) {
     return worst;
 }
 
+/* The latest finish over the nodes that finished; 0 when none did. */
 sim_time machine_end_time(const machine *m) {
     sim_time end = 0;
     for (int i = 0; i < m->n; i++)
@@ -245,13 +257,17 @@ sim_time machine_end_time(const machine *m) {
     return end;
 }
 
+/* Number of state labels used so far. */
 int machine_state_count(const machine *m) { return m->nlabels; }
+/* State label i, in order of first use; NULL out of range. */
 const char *machine_state_label(const machine *m, int i) {
     return i >= 0 && i < m->nlabels ? m->labels[i] : NULL;
 }
+/* Time a node spent in state i; 0 out of range. */
 sim_time nx_state_ps(const nx_node *n, int i) {
     return i >= 0 && i < MAX_STATES ? n->state_ps[i] : 0;
 }
+/* The same by label; 0 for a label never used. */
 sim_time nx_state_ps_by_label(const nx_node *n, const char *label) {
     for (int i = 0; i < n->m->nlabels; i++)
         if (!strcmp(n->m->labels[i], label)) return n->state_ps[i];
@@ -273,15 +289,25 @@ static void observe(machine *m, nx_event_kind kind, const nx_msg *msg, sim_time 
 
 /* ---- accessors and shared internals --------------------------------- */
 
+/* This node's rank. */
 int nx_mynode(const nx_node *n) { return n->rank; }
+/* Number of nodes in the partition. */
 int nx_numnodes(const nx_node *n) { return n->m->n; }
+/* This node's row in the partition. */
 int nx_myrow(const nx_node *n) { return mesh_row(&n->m->me, n->rank); }
+/* This node's column in the partition. */
 int nx_mycol(const nx_node *n) { return mesh_col(&n->m->me, n->rank); }
+/* Rows of the partition. */
 int nx_rows(const nx_node *n) { return n->m->me.rows; }
+/* Columns of the partition. */
 int nx_cols(const nx_node *n) { return n->m->me.cols; }
+/* The rank at (row, col); the caller keeps them inside the partition. */
 int nx_node_at(const nx_node *n, int row, int col) { return mesh_rank(&n->m->me, row, col); }
+/* The machine's configuration, read-only. */
 const machine_config *nx_config(const nx_node *n) { return &n->m->cfg; }
+/* The node's simulated process. */
 sim_proc *nx_proc(nx_node *n) { return n->proc; }
+/* The node's local clock. */
 sim_time nx_clock(const nx_node *n) { return sim_clock(n->proc); }
 
 /* Bring the engine to the node's clock before looking at shared state. */
@@ -363,11 +389,14 @@ static nx_req *lookup(nx_node *n, long id, const char *call) {
     return n->ids[id - 1];
 }
 
+/* Free an id (of a completed request) for reuse. */
 static void release_id(nx_node *n, long id) {
     n->ids[id - 1]->kind = REQ_FREE;
     n->free_ids[n->nfree++] = id - 1;
 }
 
+/* Whether msg suits a receive of `type` (NX_ANY: any) from `from` (-1:
+ * any), gsync's own messages only matching gsync's receives. */
 static bool matches(long type, int from, bool sys, const nx_msg *msg) {
     return msg->sys == sys && (type == NX_ANY || type == msg->type) &&
            (from < 0 || from == msg->xfer.src);
@@ -393,6 +422,7 @@ static nx_msg *find_unexpected(nx_node *n, long type, int from, bool sys, bool t
     return NULL;
 }
 
+/* Append a receive to the node's posted list (matched in posting order). */
 static void post(nx_node *n, nx_req *r) {
     r->next = NULL;
     if (n->posted_tail) n->posted_tail->next = r;
@@ -517,6 +547,8 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
     net_send(m->net, &msg->xfer);
 }
 
+/* Blocking send with separate host and simulated sizes (NX_COPY/NX_GIVE);
+ * aborts the run on a bad destination, type or buffer. */
 void nx_csendx(nx_node *n, long type, void *buf, size_t host_bytes,
                uint64_t sim_bytes, int dest, int flags) {
     nx_req r = {0};
@@ -527,10 +559,13 @@ void nx_csendx(nx_node *n, long type, void *buf, size_t host_bytes,
     wait_flag(n, &r.done, NX_CALL_CSEND, why);
 }
 
+/* Blocking send of a copy of buf; aborts as nx_csendx. */
 void nx_csend(nx_node *n, long type, const void *buf, size_t bytes, int dest) {
     nx_csendx(n, type, (void *)buf, bytes, bytes, dest, NX_COPY);
 }
 
+/* nx_csendx without the wait: returns the id that completes at injection;
+ * aborts as nx_csendx. */
 long nx_isendx(nx_node *n, long type, void *buf, size_t host_bytes,
                uint64_t sim_bytes, int dest, int flags) {
     long id;
@@ -539,6 +574,7 @@ long nx_isendx(nx_node *n, long type, void *buf, size_t host_bytes,
     return id;
 }
 
+/* Asynchronous send of a copy of buf; returns its id; aborts as nx_csendx. */
 long nx_isend(nx_node *n, long type, const void *buf, size_t bytes, int dest) {
     return nx_isendx(n, type, (void *)buf, bytes, bytes, dest, NX_COPY);
 }
@@ -621,11 +657,15 @@ static void check_recv_type(nx_node *n, long type, const char *call) {
                   "for any)", call, n->rank, type);
 }
 
+/* Blocking receive into buf; returns the host bytes; aborts the run on a
+ * bad type or a payload larger than maxbytes. */
 size_t nx_crecv(nx_node *n, long type, void *buf, size_t maxbytes) {
     check_recv_type(n, type, "crecv");
     return recv_blocking(n, type, -1, false, buf, maxbytes, false, NX_CALL_CRECV, NULL);
 }
 
+/* Blocking receive that hands the payload over (the caller frees it);
+ * aborts the run on a bad type. */
 void *nx_crecv_take(nx_node *n, long type, size_t *host_bytes) {
     check_recv_type(n, type, "crecv");
     recv_blocking(n, type, -1, false, NULL, 0, true, NX_CALL_CRECV, NULL);
@@ -655,10 +695,14 @@ static long irecv_common(nx_node *n, long type, void *buf, size_t maxbytes, bool
     return id;
 }
 
+/* Post an asynchronous receive into buf; returns its id; aborts the run
+ * on a bad type. */
 long nx_irecv(nx_node *n, long type, void *buf, size_t maxbytes) {
     return irecv_common(n, type, buf, maxbytes, false);
 }
 
+/* Post an asynchronous receive whose payload nx_take_payload hands over;
+ * returns its id; aborts on a bad type. */
 long nx_irecv_take(nx_node *n, long type) {
     return irecv_common(n, type, NULL, 0, true);
 }
@@ -680,6 +724,8 @@ static void req_text(const nx_req *r, long id, char *buf, size_t len) {
         snprintf(buf, len, "id %ld: irecv(%s)", id, type_text(r->type, t, sizeof t));
 }
 
+/* Poll an id: 1 (completed and released) or 0; aborts the run for an id
+ * not in use. */
 int nx_msgdone(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgdone");
     sim_time cost = machine_mcycles_to_ps(&n->m->cfg, n->m->cfg.nx.msgdone);
@@ -699,6 +745,8 @@ int nx_msgdone(nx_node *n, long id) {
     return 0;
 }
 
+/* Wait for an id, complete and release it; aborts the run for an id not
+ * in use. */
 void nx_msgwait(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgwait");
     nx_cpu(n, n->m->cfg.nx.msgwait);
@@ -712,6 +760,8 @@ void nx_msgwait(nx_node *n, long id) {
     finish_req(n, r, id, "msgwait");
 }
 
+/* Poll for an arrived message of a type: 1 (the info calls describe it)
+ * or 0; aborts the run on a bad type. */
 int nx_iprobe(nx_node *n, long type) {
     check_recv_type(n, type, "iprobe");
     sim_time cost = mc_ps(n->m, n->m->cfg.nx.probe);
@@ -740,9 +790,13 @@ int nx_iprobe(nx_node *n, long type) {
     return 0;
 }
 
+/* Simulated bytes of the last message received or probed. */
 uint64_t nx_infocount(const nx_node *n) { return n->info_count; }
+/* Host payload bytes of the last message received or probed. */
 size_t nx_infohostbytes(const nx_node *n) { return n->info_host; }
+/* Sender of the last message received or probed; -1 before any. */
 int nx_infonode(const nx_node *n) { return n->info_node; }
+/* Type of the last message received or probed; -1 before any. */
 long nx_infotype(const nx_node *n) { return n->info_type; }
 
 /* ---- gsync ---------------------------------------------------------- */
@@ -773,20 +827,25 @@ void nx_gsync(nx_node *n) {
 
 /* ---- compute, states, memory ---------------------------------------- */
 
+/* Charge compute time in thousandths of a cycle. */
 void nx_charge_mcycles(nx_node *n, uint64_t mcycles) {
     sim_time ps = mc_ps(n->m, mcycles);
     sim_charge(n->proc, ps);
     n->st.compute_ps += ps;
 }
 
+/* Charge compute time in whole cycles. */
 void nx_charge_cycles(nx_node *n, uint64_t cycles) {
     sim_time ps = machine_cycles_to_ps(&n->m->cfg, cycles);
     sim_charge(n->proc, ps);
     n->st.compute_ps += ps;
 }
 
+/* The same as nx_charge_cycles. */
 void nx_compute(nx_node *n, uint64_t cycles) { nx_charge_cycles(n, cycles); }
 
+/* Charge count operations of `cost` mcycles each; aborts the run when the
+ * product overflows. */
 void nx_charge_work(nx_node *n, uint64_t count, machine_mcycles cost) {
     unsigned __int128 mc = (unsigned __int128)count * cost;
     if (mc > UINT64_MAX)
@@ -812,12 +871,15 @@ void nx_set_state(nx_node *n, const char *label) {
     sim_mark_state(n->proc, label);
 }
 
+/* Declare bytes in use for `what`; returns whether the node still fits
+ * (going above is recorded, not an error). */
 bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what) {
     n->declared += bytes;
     mem_add(n, bytes, what);
     return n->st.mem_used <= n->m->cfg.mem.node_bytes;
 }
 
+/* Free declared bytes; aborts the run when releasing more than declared. */
 void nx_mem_release(nx_node *n, uint64_t bytes) {
     if (bytes > n->declared)
         sim_abort(n->proc, "nx_mem_release: node %d releases %" PRIu64 " bytes, "

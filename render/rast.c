@@ -118,11 +118,13 @@ static inline int64_t floor_div(int64_t a, int64_t b) {
     int64_t q = a / b;
     return q - ((a % b) < 0);
 }
+/* ceil(a / b) for b > 0. */
 static inline int64_t ceil_div(int64_t a, int64_t b) {
     int64_t q = a / b;
     return q + ((a % b) > 0);
 }
 
+/* v limited to [-lim, lim], so that fixed-point conversions stay in range. */
 static inline double clampd(double v, double lim) {
     return v > lim ? lim : v < -lim ? -lim : v;
 }
@@ -546,6 +548,7 @@ static void setup_interp(const svert v[3], int64_t area2, interp *ip) {
 }
 
 #define CMAX ((255ll << AFRAC) | ((1 << AFRAC) - 1))
+/* An interpolated colour channel (AFRAC fraction bits) clamped to 0..255. */
 static inline uint32_t chan(int64_t v) {
     v = v < 0 ? 0 : v > CMAX ? CMAX : v;
     return (uint32_t)(v >> AFRAC);

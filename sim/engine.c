@@ -28,6 +28,7 @@ _Noreturn void sim_fatal(const char *fmt, ...)
     exit(1);
 }
 
+/* vprintf into a fresh heap string; exits 1 on out of memory. */
 static char *vstrdup_printf(const char *fmt, va_list ap)
 {
     va_list ap2;
@@ -162,6 +163,7 @@ typedef struct strbuf {
     size_t n, cap;
 } strbuf;
 
+/* Append printf-style text to the growing buffer; exits 1 on out of memory. */
 static void sb_printf(strbuf *b, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 

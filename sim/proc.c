@@ -21,6 +21,7 @@ static inline void must_be_current(const sim_proc *p, const char *fn)
                   p->name);
 }
 
+/* Keep a copy of `why` (NULL: empty), cut to SIM_WHY_BYTES - 1 characters. */
 static void copy_why(sim_proc *p, const char *why)
 {
     size_t i = 0;
@@ -297,11 +298,13 @@ void sim_cond_init(sim_cond *c)
     c->head = c->tail = NULL;
 }
 
+/* Whether any process waits on c. */
 bool sim_cond_has_waiters(const sim_cond *c)
 {
     return c->head != NULL;
 }
 
+/* Add p at the tail of c's waiters (signals wake them in order). */
 static void cond_append(sim_cond *c, sim_proc *p)
 {
     p->wnext = NULL;
@@ -313,6 +316,7 @@ static void cond_append(sim_cond *c, sim_proc *p)
     c->tail = p;
 }
 
+/* Remove p, which must be waiting on c, from c's waiters. */
 static void cond_unlink(sim_cond *c, sim_proc *p)
 {
     if (p->wprev)

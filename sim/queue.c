@@ -22,6 +22,7 @@ static inline unsigned __int128 wide_key(const sim_qkey *k)
     return (unsigned __int128)(uint64_t)k->t << 64 | k->seq;
 }
 
+/* realloc; on out of memory, print a message and exit 1. */
 static void *xrealloc(void *p, size_t n)
 {
     void *r = realloc(p, n);
@@ -84,6 +85,8 @@ static inline void sift_down(sim_qkey *h, uint32_t n, uint32_t i, sim_qkey k)
     h[i] = k;
 }
 
+/* A free payload slot (reused first, else a new one); exits 1 on too many
+ * pending events or out of memory. */
 static uint32_t slot_alloc(sim_queue *q)
 {
     if (q->free_head != UINT32_MAX) {
@@ -103,6 +106,7 @@ static uint32_t slot_alloc(sim_queue *q)
     return q->nslots++;
 }
 
+/* Free a slot for reuse; the generation bump makes its old ids stale. */
 static inline void slot_release(sim_queue *q, uint32_t s)
 {
     q->slots[s].fn = NULL;

@@ -24,6 +24,7 @@
 
 _Thread_local const sim_stack *sim_stack_running;
 
+/* The host page size (4096 if sysconf cannot tell), asked once. */
 static size_t page_size(void)
 {
     static size_t ps;
@@ -100,6 +101,7 @@ static void put(const char *s)
     }
 }
 
+/* Write v in decimal to stderr, async-signal-safe (as put). */
 static void put_uint(uint64_t v)
 {
     char buf[24];
@@ -149,6 +151,8 @@ static void on_segv(int sig, siginfo_t *si, void *uc)
 #endif
 
 #if !SIM_CTX_ASAN
+/* Install on_segv on the alternate stack, keeping the previous action (a
+ * sigaction failure leaves the default one). */
 static void install_action(void)
 {
     struct sigaction sa;
