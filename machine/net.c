@@ -206,8 +206,9 @@ static void process_grants(net *n) {
     n->granting = false;
 }
 
-/* Payload of packet i of a transfer of `bytes`: packet_bytes each, the rest
- * in the last; one packet of `bytes` when packet_bytes is 0. */
+/* How many packets (worms) carry a transfer of `bytes`: ceil(bytes /
+ * packet_bytes), at least one; one when packet_bytes is 0 (whole-message
+ * worms). Capped at INT32_MAX. */
 static int packet_count(const net *n, uint64_t bytes) {
     uint64_t pb = n->cfg.net.packet_bytes;
     if (!pb || bytes <= pb) return 1;
@@ -215,7 +216,9 @@ static int packet_count(const net *n, uint64_t bytes) {
     return c > (uint64_t)INT32_MAX ? INT32_MAX : (int)c;
 }
 
-/* Bytes of payload in packet i of the `count` (packet_count) of a transfer. */
+/* Bytes of payload in packet i of the `count` (packet_count) of a
+ * transfer: packet_bytes each, the rest in the last; all of `bytes` when
+ * packet_bytes is 0. */
 static uint64_t packet_payload(const net *n, uint64_t bytes, int i, int count) {
     uint64_t pb = n->cfg.net.packet_bytes;
     if (count == 1) return bytes;
