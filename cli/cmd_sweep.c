@@ -16,6 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/atomic.h"
 #include "cli/cells.h"
 #include "cli/cli.h"
 #include "cli/run_common.h"
@@ -48,13 +49,13 @@ static int split(char *s, char **items) {
 /* Write the CSV to path atomically; 0 or -1 (message printed). */
 static int write_csv(const char *path, const char *scene_name, const cli_cell *cells,
                      int ncells) {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        cli_error("sweep: %s: %s", path, strerror(errno));
+    cli_atomic out;
+    char err[4400];
+    if (cli_atomic_open(&out, path, err, sizeof err)) {
+        cli_error("sweep: %s", err);
         return -1;
     }
+    FILE *f = out.f;
     fprintf(f, "scene,scheme,procs,mesh,tri_per_s,frame_s,render_s,compose_s,idle_s,"
                "messages,bytes,fits\n");
     for (int i = 0; i < ncells; i++) {
@@ -66,9 +67,8 @@ static int write_csv(const char *path, const char *scene_name, const cli_cell *c
                 (unsigned long long)c->messages, (unsigned long long)c->bytes,
                 c->fits ? "true" : "false");
     }
-    if (fclose(f) || rename(tmp, path)) {
-        cli_error("sweep: %s: %s", path, strerror(errno));
-        unlink(tmp);
+    if (cli_atomic_commit(&out, err, sizeof err)) {
+        cli_error("sweep: %s", err);
         return -1;
     }
     return 0;

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/atomic.h"
 #include "cli/ini_edit.h"
 
 /* Read a whole file into a NUL-terminated buffer; NULL on failure. */
@@ -67,14 +68,12 @@ int ini_edit(const char *path, const char *const *key, const char *const *value,
         snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
         return -1;
     }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *out = fopen(tmp, "wb");
-    if (!out) {
-        snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
+    cli_atomic file;
+    if (cli_atomic_open(&file, path, err, errlen)) {
         free(text);
         return -1;
     }
+    FILE *out = file.f;
     int *seen = calloc((size_t)(n > 0 ? n : 1), sizeof *seen);
     bool in_block = false, block_done = false;
     const char *p = text;
@@ -124,22 +123,11 @@ int ini_edit(const char *path, const char *const *key, const char *const *value,
                      key[i], seen[i]);
             goto fail;
         }
-    if (fclose(out)) {
-        out = NULL;
-        snprintf(err, errlen, "%s: write failed: %s", tmp, strerror(errno));
-        goto fail;
-    }
-    out = NULL;
-    if (rename(tmp, path)) {
-        snprintf(err, errlen, "%s: cannot replace: %s", path, strerror(errno));
-        goto fail;
-    }
     free(seen);
     free(text);
-    return 0;
+    return cli_atomic_commit(&file, err, errlen);
 fail:
-    if (out) fclose(out);
-    unlink(tmp);
+    cli_atomic_abort(&file);
     free(seen);
     free(text);
     return -1;

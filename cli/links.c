@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli/atomic.h"
 #include "cli/links.h"
 
 /* See links.h. */
@@ -53,22 +54,6 @@ static int temp_name(char *buf, size_t len, const char *path) {
     return n < 0 || (size_t)n >= len ? -1 : 0;
 }
 
-/* Close f, then rename tmp over path; on any failure remove tmp. */
-static int commit(FILE *f, const char *tmp, const char *path, char *err, size_t errlen) {
-    bool bad = ferror(f) != 0;
-    if (fclose(f) || bad) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    if (rename(tmp, path)) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    return 0;
-}
-
 /* Picoseconds as exact seconds ("0.000012345678"). */
 static void put_secs(FILE *f, sim_time ps) {
     fprintf(f, "%" PRId64 ".%012" PRId64, ps / SIM_SEC, ps % SIM_SEC);
@@ -76,16 +61,9 @@ static void put_secs(FILE *f, sim_time ps) {
 
 /* See links.h. */
 int links_write_csv(const links *l, const char *path, char *err, size_t errlen) {
-    char tmp[4200];
-    if (temp_name(tmp, sizeof tmp, path)) {
-        snprintf(err, errlen, "%s: path too long", path);
-        return -1;
-    }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-        return -1;
-    }
+    cli_atomic out;
+    if (cli_atomic_open(&out, path, err, errlen)) return -1;
+    FILE *f = out.f;
     mesh m = {l->rows, l->cols};
     fputs("from,to,bytes,busy_s\n", f);
     for (int r = 0; r < mesh_nodes(&m); r++)
@@ -98,7 +76,7 @@ int links_write_csv(const links *l, const char *path, char *err, size_t errlen) 
             put_secs(f, c->busy_ps);
             fputc('\n', f);
         }
-    return commit(f, tmp, path, err, errlen);
+    return cli_atomic_commit(&out, err, errlen);
 }
 
 /* The metric of a channel. */

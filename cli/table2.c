@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/atomic.h"
 #include "cli/cli.h"
 #include "cli/table2.h"
 
@@ -167,17 +168,15 @@ void t2_print_csv(t2_run *t, FILE *f) {
 
 /* Write a file atomically through print (table2.h). */
 int t2_write_file(t2_run *t, const char *path, void (*print)(t2_run *, FILE *)) {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        cli_error("%s: cannot write: %s", tmp, strerror(errno));
+    cli_atomic out;
+    char err[4400];
+    if (cli_atomic_open(&out, path, err, sizeof err)) {
+        cli_error("%s", err);
         return -1;
     }
-    print(t, f);
-    if (fclose(f) || rename(tmp, path)) {
-        cli_error("%s: cannot write: %s", path, strerror(errno));
-        unlink(tmp);
+    print(t, out.f);
+    if (cli_atomic_commit(&out, err, sizeof err)) {
+        cli_error("%s", err);
         return -1;
     }
     return 0;

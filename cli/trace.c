@@ -13,6 +13,7 @@
 
 #include "cli/json.h"
 #include "cli/links.h"
+#include "cli/atomic.h"
 #include "cli/trace.h"
 
 /* Categories, in the order they are kept when the cap is reached. */
@@ -458,18 +459,12 @@ int trace_write(trace *t, const comp_result *res, const char *label, const char 
         }
     qsort(all, n, sizeof *all, rec_cmp);
 
-    char tmp[4200];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-        snprintf(err, errlen, "%s: path too long", path);
+    cli_atomic out;
+    if (cli_atomic_open(&out, path, err, errlen)) {
         free(all);
         return -1;
     }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-        free(all);
-        return -1;
-    }
+    FILE *f = out.f;
     fputs("{\"displayTimeUnit\":\"ns\",\"otherData\":{\"source\":\"deltasim run\",\"run\":", f);
     cli_json_string(f, label ? label : "");
     fprintf(f, ",\"procs\":%d,\"mesh\":\"%dx%d\",\"frame_us\":\"", t->procs, t->rows, t->cols);
@@ -494,18 +489,7 @@ int trace_write(trace *t, const comp_result *res, const char *label, const char 
     }
     fputs("\n]}\n", f);
     free(all);
-    bool bad = ferror(f) != 0;
-    if (fclose(f) || bad) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    if (rename(tmp, path)) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    return 0;
+    return cli_atomic_commit(&out, err, errlen);
 }
 
 /* ---- the timeline picture ------------------------------------------- */
