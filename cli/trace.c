@@ -305,18 +305,31 @@ void trace_free(trace *t) {
 
 const sim_hooks *trace_hooks(trace *t) { return &t->hooks; }
 
-/* Order of a track's events: by time, slices before points, the longer
- * slice first (a parent before what it holds), then by category and
- * recording order. The network track goes last. */
-static int rec_cmp(const void *pa, const void *pb) {
-    const trec *a = pa, *b = pb;
+/* One line of the written trace: a slice's begin or end, or a point
+ * event. Slices are written as "B"/"E" pairs, not "X" events with a
+ * duration: a viewer adds ts + dur in floating point, which can land a
+ * hair after the next slice's start and nest it inside; a pair repeats
+ * the exact same timestamp text, so slices nest or touch exactly. */
+typedef struct emit {
+    const trec *r;
+    sim_time t;
+    uint8_t phase;       /* EM_END, EM_BEGIN, EM_POINT: order at one time */
+} emit;
+enum { EM_END = 0, EM_BEGIN = 1, EM_POINT = 2 };
+
+/* Order of a track's lines: by time; at one time the ends first (the
+ * innermost, i.e. latest begun, first), then the begins (the outermost,
+ * i.e. longest, first), then points; then by category and recording
+ * order. The network track goes last. */
+static int emit_cmp(const void *pa, const void *pb) {
+    const emit *x = pa, *y = pb;
+    const trec *a = x->r, *b = y->r;
     long na = a->node < 0 ? INT32_MAX : a->node, nb = b->node < 0 ? INT32_MAX : b->node;
     if (na != nb) return na < nb ? -1 : 1;
-    if (a->t != b->t) return a->t < b->t ? -1 : 1;
-    bool sa = a->kind == K_STATE || a->kind == K_CALL;
-    bool sb = b->kind == K_STATE || b->kind == K_CALL;
-    if (sa != sb) return sa ? -1 : 1;
-    if (sa && a->dur != b->dur) return a->dur > b->dur ? -1 : 1;
+    if (x->t != y->t) return x->t < y->t ? -1 : 1;
+    if (x->phase != y->phase) return x->phase < y->phase ? -1 : 1;
+    if (x->phase == EM_END && a->t != b->t) return a->t > b->t ? -1 : 1;
+    if (x->phase == EM_BEGIN && a->dur != b->dur) return a->dur > b->dur ? -1 : 1;
     if (a->cat != b->cat) return a->cat < b->cat ? -1 : 1;
     return a->seq < b->seq ? -1 : a->seq > b->seq;
 }
@@ -341,27 +354,32 @@ static void call_name(const char *why, char *buf, size_t len) {
     buf[n] = '\0';
 }
 
-/* Write one event line. */
-static void put_event(FILE *f, const trace *t, const trec *r) {
+/* Write one line of the trace. */
+static void put_event(FILE *f, const trace *t, const emit *e) {
+    const trec *r = e->r;
     const char *s = t->arena ? t->arena + t->offs[r->str] : "?";
     int pid = r->node < 0 ? t->rows : r->node / t->cols;
     int tid = r->node < 0 ? 0 : r->node;
     fprintf(f, "{\"pid\":%d,\"tid\":%d,\"ts\":", pid, tid);
-    put_us(f, r->t);
+    put_us(f, e->t);
+    char name[32];
+    if (r->kind == K_CALL) call_name(s, name, sizeof name);
+    const char *sname = r->kind == K_CALL ? name : s;
+    if (e->phase == EM_END) {
+        /* name and category again: some viewers pair E with B by them */
+        fprintf(f, ",\"ph\":\"E\",\"cat\":\"%s\",\"name\":", r->kind == K_CALL ? "nx" : "state");
+        cli_json_string(f, sname);
+        fputc('}', f);
+        return;
+    }
     switch (r->kind) {
     case K_STATE:
-        fputs(",\"ph\":\"X\",\"dur\":", f);
-        put_us(f, r->dur);
-        fputs(",\"cat\":\"state\",\"name\":", f);
+        fputs(",\"ph\":\"B\",\"cat\":\"state\",\"name\":", f);
         cli_json_string(f, s);
         fprintf(f, ",\"cname\":\"%s\"}", state_cname(s));
         break;
     case K_CALL: {
-        char name[32];
-        call_name(s, name, sizeof name);
-        fputs(",\"ph\":\"X\",\"dur\":", f);
-        put_us(f, r->dur);
-        fputs(",\"cat\":\"nx\",\"name\":", f);
+        fputs(",\"ph\":\"B\",\"cat\":\"nx\",\"name\":", f);
         cli_json_string(f, name);
         fputs(",\"args\":{\"wait\":", f);
         cli_json_string(f, s);
@@ -457,10 +475,25 @@ int trace_write(trace *t, const comp_result *res, const char *label, const char 
             memcpy(all + k, t->cat[c].v, t->cat[c].n * sizeof *all);
             k += t->cat[c].n;
         }
-    qsort(all, n, sizeof *all, rec_cmp);
+    size_t ne = 0;
+    emit *em = malloc((2 * n + 1) * sizeof *em);
+    if (!em) {
+        free(all);
+        snprintf(err, errlen, "%s: out of memory for %zu trace events", path, n);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        bool slice = all[i].kind == K_STATE || all[i].kind == K_CALL;
+        if (slice && all[i].dur == 0) continue;   /* nothing to draw; an E
+                                                      would sort before its B */
+        em[ne++] = (emit){&all[i], all[i].t, slice ? EM_BEGIN : EM_POINT};
+        if (slice) em[ne++] = (emit){&all[i], all[i].t + all[i].dur, EM_END};
+    }
+    qsort(em, ne, sizeof *em, emit_cmp);
 
     cli_atomic out;
     if (cli_atomic_open(&out, path, err, errlen)) {
+        free(em);
         free(all);
         return -1;
     }
@@ -470,7 +503,7 @@ int trace_write(trace *t, const comp_result *res, const char *label, const char 
     fprintf(f, ",\"procs\":%d,\"mesh\":\"%dx%d\",\"frame_us\":\"", t->procs, t->rows, t->cols);
     put_us(f, res->frame_ps);
     fprintf(f, "\",\"events\":%zu,\"left_out\":%" PRIu64 ",\"state_slices_cut\":%" PRIu64 "},\n"
-               "\"traceEvents\":[\n", n + (size_t)meta, left_n, t->cat[C_STATE].dropped);
+               "\"traceEvents\":[\n", ne + (size_t)meta, left_n, t->cat[C_STATE].dropped);
     for (int r = 0; r < t->rows; r++)
         fprintf(f, "{\"ph\":\"M\",\"pid\":%d,\"name\":\"process_name\",\"args\":{\"name\":"
                    "\"row %d\"}},\n{\"ph\":\"M\",\"pid\":%d,\"name\":\"process_sort_index\","
@@ -483,11 +516,12 @@ int trace_write(trace *t, const comp_result *res, const char *label, const char 
                    "{\"name\":\"node %d (%d,%d)\"}},\n{\"ph\":\"M\",\"pid\":%d,\"tid\":%d,"
                    "\"name\":\"thread_sort_index\",\"args\":{\"sort_index\":%d}}",
                 i / t->cols, i, i, i / t->cols, i % t->cols, i / t->cols, i, i);
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < ne; i++) {
         fputs(",\n", f);
-        put_event(f, t, &all[i]);
+        put_event(f, t, &em[i]);
     }
     fputs("\n]}\n", f);
+    free(em);
     free(all);
     return cli_atomic_commit(&out, err, errlen);
 }

@@ -183,8 +183,12 @@ static int64_t ps_of(const char *s) {
 
 typedef struct track {
     int64_t last_ts;
-    int64_t stack[64];
+    int64_t stack[64];       /* X: the ends of the open slices           */
     int depth;
+    int64_t bstart[64];      /* B/E: the starts of the open slices       */
+    bool bstate[64];         /* ... whether each is a state slice        */
+    char bname[64][16];      /* ... its name (state slices)              */
+    int bdepth;
     int64_t state_end;       /* where the next state slice must start */
     int64_t render, compose, idle;
     long slices;
@@ -285,6 +289,34 @@ static int check_trace(const char *path, int P, int node) {
                             nx++;
                             if (k->depth < 2) die("an NX call slice outside a state slice");
                         }
+                    } else if (!strcmp(e.ph, "B")) {
+                        if (k->depth) die("a B slice inside an X slice");
+                        if (k->bdepth == 64) die("slices nested too deep");
+                        bool st = !strcmp(e.cat, "state");
+                        if (st && k->bdepth) die("a state slice inside another slice");
+                        if (!st && !k->bdepth) die("an NX call slice outside a state slice");
+                        if (st && ts != k->state_end) die("a gap or overlap between state slices");
+                        k->bstart[k->bdepth] = ts;
+                        k->bstate[k->bdepth] = st;
+                        put(k->bname[k->bdepth], sizeof k->bname[0], e.name);
+                        k->bdepth++;
+                    } else if (!strcmp(e.ph, "E")) {
+                        if (!k->bdepth) die("an E without its B");
+                        k->bdepth--;
+                        int64_t d = ts - k->bstart[k->bdepth];
+                        if (d <= 0) die("an empty or backwards B/E slice");
+                        k->slices++;
+                        if (k->bstate[k->bdepth]) {
+                            nstate++;
+                            k->state_end = ts;
+                            const char *nm2 = k->bname[k->bdepth];
+                            if (!strcmp(nm2, "render")) k->render += d;
+                            else if (!strcmp(nm2, "compose")) k->compose += d;
+                            else if (!strcmp(nm2, "idle")) k->idle += d;
+                            else die("a state that is not render, compose or idle");
+                        } else {
+                            nx++;
+                        }
                     } else if (!strcmp(e.ph, "i")) {
                         ni++;
                     } else if (!strcmp(e.ph, "s") || !strcmp(e.ph, "f")) {
@@ -340,6 +372,7 @@ static int check_trace(const char *path, int P, int node) {
     for (int i = 0; i < P; i++) {
         if (!tr[i].named) { fprintf(stderr, "viz_check: node %d has no thread_name\n", i); return 1; }
         if (!tr[i].slices) { fprintf(stderr, "viz_check: node %d has no slice\n", i); return 1; }
+        if (tr[i].bdepth) { fprintf(stderr, "viz_check: node %d has an unclosed slice\n", i); return 1; }
         if (frame >= 0 && tr[i].state_end != frame) {
             fprintf(stderr, "viz_check: node %d's states end at %" PRId64 " ps, the frame at %"
                     PRId64 "\n", i, tr[i].state_end, frame);
