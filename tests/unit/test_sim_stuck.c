@@ -92,6 +92,55 @@ Test(sim_stuck, polling_livelock_is_stopped_and_named)
     sim_destroy(eng);
 }
 
+/* Polls that charge without yielding (sim_poll_charge), synced by the
+ * next poll: still nothing but polling. */
+static void charging_poller(sim_proc *p, void *arg)
+{
+    for (;;) {
+        sim_sync(p);
+        sim_poll_charge(p, 10 * SIM_US, arg);
+    }
+}
+
+Test(sim_stuck, charged_polls_are_a_livelock_too)
+{
+    /* a time limit, so that a broken detector fails fast, not in hours */
+    sim_config cfg = { .livelock_window = 1 * SIM_MS, .time_limit = 100 * SIM_MS };
+    sim_engine *eng = sim_create(&cfg);
+    sim_spawn(eng, "node 0", charging_poller, "iprobe(any type)", 0);
+    sim_spawn(eng, "node 1", charging_poller, "iprobe(type 5)", 0);
+    cr_assert_eq(sim_run(eng), SIM_LIVELOCK);
+    const char *r = sim_report(eng);
+    cr_assert(strstr(r, "'node 0'") && strstr(r, "polling: iprobe(any type)"),
+              "report: %s", r);
+    cr_assert(strstr(r, "'node 1'") && strstr(r, "polling: iprobe(type 5)"),
+              "report: %s", r);
+    cr_assert_lt(sim_now(eng), 2 * SIM_MS);
+    sim_destroy(eng);
+}
+
+/* Work between fruitless polls, as DPFS renders between its probes: 5 ms
+ * of simulated time against a 1 ms window, and no livelock. */
+static void working_poller(sim_proc *p, void *arg)
+{
+    (void)arg;
+    for (int i = 0; i < 500; i++) {
+        sim_sync(p);
+        sim_poll_charge(p, 1 * SIM_US, "iprobe(any type)");
+        sim_charge(p, 9 * SIM_US);
+    }
+}
+
+Test(sim_stuck, work_between_charged_polls_is_progress)
+{
+    sim_config cfg = { .livelock_window = 1 * SIM_MS };
+    sim_engine *eng = sim_create(&cfg);
+    sim_spawn(eng, "renderer", working_poller, NULL, 0);
+    cr_assert_eq(sim_run(eng), SIM_DONE, "report: %s", sim_report(eng));
+    cr_assert_eq(sim_now(eng), 5 * SIM_MS);
+    sim_destroy(eng);
+}
+
 static bool flag_up;
 static void tick(sim_engine *eng, void *arg, uint64_t data)
 {
