@@ -93,33 +93,16 @@ uint64_t comp_frame_pixels(const rast_frame *f) {
     return (uint64_t)f->nrows * (uint64_t)f->stride;
 }
 
-/* Allocate a frame of the rows y0, y0 + step, ... < y1 of columns
- * [x0, x1) (nrows may be 0: an empty frame). Cleared. 0 or -1. */
-static int frame_alloc(rast_frame *f, int width, int height, int x0, int x1,
-                       int y0, int y1, int step, int nrows) {
+/* An empty frame of a width x height image: no rows, every rowidx -1
+ * (render/ allocates only frames that hold pixels). 0 or -1. */
+static int frame_empty(rast_frame *f, int width, int height) {
     memset(f, 0, sizeof *f);
     f->width = width;
     f->height = height;
-    f->x0 = x0;
-    f->x1 = x1;
-    f->y0 = y0;
-    f->y1 = y1;
-    f->ystep = step;
-    f->nrows = nrows;
-    f->stride = nrows ? x1 - x0 : 0;
+    f->ystep = 1;
     f->rowidx = malloc((size_t)height * sizeof *f->rowidx);
     if (!f->rowidx) return -1;
     for (int y = 0; y < height; y++) f->rowidx[y] = -1;
-    if (!nrows) return 0;
-    size_t npix = (size_t)nrows * (size_t)f->stride;
-    f->color = calloc(npix, sizeof *f->color);
-    f->key = malloc(npix * sizeof *f->key);
-    if (!f->color || !f->key) {
-        rast_frame_free(f);
-        return -1;
-    }
-    for (size_t i = 0; i < npix; i++) f->key[i] = RAST_KEY_EMPTY;
-    for (int r = 0; r < nrows; r++) f->rowidx[y0 + r * step] = r;
     return 0;
 }
 
@@ -147,9 +130,8 @@ int comp_frame_cover(rast_frame *f, const rast_regions *map,
         prev = y;
     }
     *npix = count;
-    if (ylo < 0) return frame_alloc(f, map->width, map->height, 0, 0, 0, 0, 1, 0);
+    if (ylo < 0) return frame_empty(f, map->width, map->height);
     /* an irregular set of rows is held as every row of its span */
     if (!regular || step == 0) step = 1;
-    int nrows = (prev - ylo) / step + 1;
-    return frame_alloc(f, map->width, map->height, xlo, xhi, ylo, prev + 1, step, nrows);
+    return rast_frame_init_grid(f, map->width, map->height, xlo, xhi, ylo, prev + 1, step);
 }

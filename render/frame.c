@@ -49,6 +49,12 @@ int rast_frame_init_rect(rast_frame *f, int width, int height, int x0, int y0,
     return frame_alloc(f, width, height, x0, x1, y0, y1, 1);
 }
 
+/* A frame holding rows y0, y0 + step, ... < y1 of [x0, x1) (rast.h). */
+int rast_frame_init_grid(rast_frame *f, int width, int height, int x0, int x1,
+                         int y0, int y1, int step) {
+    return frame_alloc(f, width, height, x0, x1, y0, y1, step);
+}
+
 /* A frame holding full rows first, first + step, ...; 0 or -1. */
 int rast_frame_init_lines(rast_frame *f, int width, int height, int first,
                           int step) {

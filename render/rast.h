@@ -153,6 +153,10 @@ int rast_light_tri(const rast_ctx *ctx, size_t tri, bool back, float rgb[3][3]);
 int rast_frame_init(rast_frame *f, int width, int height);
 int rast_frame_init_rect(rast_frame *f, int width, int height,
                          int x0, int y0, int x1, int y1);
+/* The rows y0, y0 + step, ... below y1 of columns [x0, x1): the general
+ * shape the two above are cases of. 0, or -1 for a bad shape or no memory. */
+int rast_frame_init_grid(rast_frame *f, int width, int height, int x0, int x1,
+                         int y0, int y1, int step);
 int rast_frame_init_lines(rast_frame *f, int width, int height,
                           int first, int step);
 void rast_frame_free(rast_frame *f);
