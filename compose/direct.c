@@ -64,15 +64,10 @@ static void direct_node(comp_node *cn) {
     comp_bufs_free(bufs, (size_t)P);
 }
 
-/* Coherent blocks. */
-static int direct_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
-    return comp_map_blocks(sh, final, err, n);
-}
-
 const comp_scheme comp_scheme_direct = {
     .name = "direct",
     .summary = "sparse direct send: every node sends every other node its pixels (P-1 messages)",
     .check = NULL,
-    .regions = direct_regions,
+    .regions = comp_map_blocks,
     .node = direct_node,
 };

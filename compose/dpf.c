@@ -105,15 +105,10 @@ void comp_dpf_node(comp_node *cn) {
     comp_bufs_free(b2, (size_t)R);
 }
 
-/* Blocks: R bands of rows by C strips of columns. */
-static int dpf_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
-    return comp_map_blocks(sh, final, err, n);
-}
-
 const comp_scheme comp_scheme_dpf = {
     .name = "dpf",
     .summary = "direct pixel forwarding, two phases (rows, then columns), coherent blocks",
     .check = NULL,
-    .regions = dpf_regions,
+    .regions = comp_map_blocks,
     .node = comp_dpf_node,
 };

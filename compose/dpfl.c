@@ -4,15 +4,10 @@
  */
 #include "compose/scheme.h"
 
-/* Interleaved scanlines (regions.c). */
-static int dpfl_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
-    return comp_map_lines(sh, final, err, n);
-}
-
 const comp_scheme comp_scheme_dpfl = {
     .name = "dpfl",
     .summary = "DPF with interleaved scanlines in both phases",
     .check = NULL,
-    .regions = dpfl_regions,
+    .regions = comp_map_lines,
     .node = comp_dpf_node,
 };

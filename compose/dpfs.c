@@ -177,15 +177,10 @@ void comp_dpfs_node(comp_node *cn) {
     rast_regions_free(&d.route);
 }
 
-/* Coherent blocks, as DPF. */
-static int dpfs_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
-    return comp_map_blocks(sh, final, err, n);
-}
-
 const comp_scheme comp_scheme_dpfs = {
     .name = "dpfs",
     .summary = "DPF with task scheduling: pixels routed as rasterized, async buffers, polls",
     .check = NULL,
-    .regions = dpfs_regions,
+    .regions = comp_map_blocks,
     .node = comp_dpfs_node,
 };

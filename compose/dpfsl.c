@@ -6,15 +6,10 @@
  */
 #include "compose/scheme.h"
 
-/* Interleaved first phase, banded second phase. */
-static int dpfsl_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
-    return comp_map_column_bands(sh, final, err, n);
-}
-
 const comp_scheme comp_scheme_dpfsl = {
     .name = "dpfsl",
     .summary = "DPFS with interleaved scanlines in the first phase, bands in the second",
     .check = NULL,
-    .regions = dpfsl_regions,
+    .regions = comp_map_column_bands,
     .node = comp_dpfs_node,
 };
