@@ -28,6 +28,11 @@ static inline double cli_seconds(int64_t ps) { return (double)ps / 1e12; }
 /* Print "deltasim: <message>" to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* Parse a whole decimal number in [lo, hi] given for option `opt` into
+ * *out. Returns 0, or -1 after printing "OPT 'TEXT': expected a whole
+ * number from LO to HI". */
+int cli_parse_int(const char *opt, const char *text, int lo, int hi, int *out);
+
 /* Scene options (--size, --board, --ground, --two-sided, --deal), the same
  * on every command that takes a scene. Looks at argv[*i]: returns 1 and
  * advances *i past the option and its value when it is one, 0 when it is

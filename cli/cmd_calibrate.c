@@ -273,19 +273,6 @@ static void usage(FILE *f) {
           "  into the machine file; --dry-run prints the fit without writing\n", f);
 }
 
-/* Parse a whole number in [lo, hi] for `opt`; -1 after an error message. */
-static int parse_int(const char *opt, const char *s, int lo, int hi, int *out) {
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || !*s || *end || v < lo || v > hi) {
-        cli_error("%s '%s': expected a whole number from %d to %d", opt, s, lo, hi);
-        return -1;
-    }
-    *out = (int)v;
-    return 0;
-}
-
 /* deltasim calibrate (see the top of this file). */
 int cmd_calibrate(int argc, char **argv) {
     const char *machine_path = NULL, *fit_path = NULL;
@@ -298,8 +285,8 @@ int cmd_calibrate(int argc, char **argv) {
         if (i + 1 >= argc) { cli_error("%s: expected an option with a value", a); return CLI_USAGE; }
         if (!strcmp(a, "--machine")) machine_path = argv[++i];
         else if (!strcmp(a, "--fit")) fit_path = argv[++i];
-        else if (!strcmp(a, "--jobs")) { if (parse_int(a, argv[++i], 1, 64, &jobs)) return CLI_USAGE; }
-        else if (!strcmp(a, "--max-iter")) { if (parse_int(a, argv[++i], 0, 1000, &max_iter)) return CLI_USAGE; }
+        else if (!strcmp(a, "--jobs")) { if (cli_parse_int(a, argv[++i], 1, 64, &jobs)) return CLI_USAGE; }
+        else if (!strcmp(a, "--max-iter")) { if (cli_parse_int(a, argv[++i], 0, 1000, &max_iter)) return CLI_USAGE; }
         else { cli_error("calibrate: unknown option '%s'", a); usage(stderr); return CLI_USAGE; }
     }
     static fit F;

@@ -314,11 +314,7 @@ int cmd_figures(int argc, char **argv) {
         else if (!strcmp(a, "--table")) table = v;
         else if (!strcmp(a, "--machine")) machine_path = v;
         else if (!strcmp(a, "--jobs")) {
-            jobs = atoi(v);
-            if (jobs < 1 || jobs > 64) {
-                cli_error("--jobs '%s': expected a whole number from 1 to 64", v);
-                return CLI_USAGE;
-            }
+            if (cli_parse_int(a, v, 1, 64, &jobs)) return CLI_USAGE;
         } else {
             cli_error("figures: unknown option '%s'", a);
             usage(stderr);

@@ -100,15 +100,7 @@ int cmd_sweep(int argc, char **argv) {
             if (!strcmp(a, "--schemes")) schemes_arg = v;
             else if (!strcmp(a, "--procs")) procs_arg = v;
             else if (!strcmp(a, "--csv")) csv = v;
-            else {
-                char *end;
-                long j = strtol(v, &end, 10);
-                if (!*v || *end || j < 1 || j > 256) {
-                    cli_error("sweep: --jobs '%s': expected a whole number 1..256", v);
-                    return CLI_USAGE;
-                }
-                jobs = (int)j;
-            }
+            else if (cli_parse_int("sweep: --jobs", v, 1, 256, &jobs)) return CLI_USAGE;
         } else if (cli_scene_word(&so, "sweep", a)) {
             usage(stderr);
             return CLI_USAGE;

@@ -33,14 +33,7 @@ int cmd_table2(int argc, char **argv) {
         else if (!strcmp(a, "--csv")) csv = v;
         else if (!strcmp(a, "--md")) md = v;
         else if (!strcmp(a, "--jobs")) {
-            char *end;
-            errno = 0;
-            long n = strtol(v, &end, 10);
-            if (errno || !*v || *end || n < 1 || n > 64) {
-                cli_error("--jobs '%s': expected a whole number from 1 to 64", v);
-                return CLI_USAGE;
-            }
-            jobs = (int)n;
+            if (cli_parse_int(a, v, 1, 64, &jobs)) return CLI_USAGE;
         } else {
             cli_error("table2: unknown option '%s'", a);
             usage(stderr);

@@ -1,5 +1,7 @@
 /* main.c: deltasim's entry point, a table of subcommands and a dispatch. */
+#include <errno.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,6 +28,19 @@ void cli_error(const char *fmt, ...) {
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
     va_end(ap);
+}
+
+/* Parse a whole number of an option (cli.h). */
+int cli_parse_int(const char *opt, const char *text, int lo, int hi, int *out) {
+    char *end;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (errno || !*text || *end || v < lo || v > hi) {
+        cli_error("%s '%s': expected a whole number from %d to %d", opt, text, lo, hi);
+        return -1;
+    }
+    *out = (int)v;
+    return 0;
 }
 
 /* Print the list of subcommands to f. */
