@@ -152,6 +152,11 @@ void comp_dpfs_node(comp_node *cn) {
     for (size_t i = 0; i < cn->ntris; i++) {
         nx_set_state(cn->nx, COMP_STATE_RENDER);
         uint64_t before = cn->cnt.r.pix_appended;
+        /* the next triangle's data, fetched while this one and the other
+         * nodes' turns run: a node's triangles are strided through the
+         * scene and the nodes interleave, which no hardware prefetcher
+         * follows */
+        if (i + 1 < cn->ntris) rast_prefetch(sh->ctx, cn->tris[i + 1]);
         if (rast_draw(sh->ctx, &cn->tris[i], 1, &t, &cn->cnt.r))
             comp_fail(cn, "rasterization failed");
         comp_charge(cn);

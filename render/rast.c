@@ -830,6 +830,16 @@ static int draw_clipped(const rast_ctx *c, v4f cx, v4f cy, v4f cw,
     return 0;
 }
 
+/* See rast.h. A scene_tri spans two cache lines at most; its flags and
+ * material are small tables that stay cached. */
+void rast_prefetch(const rast_ctx *c, size_t tri) {
+    if (tri >= c->s->ntris) return;
+    const char *p = (const char *)&c->s->tris[tri];
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + sizeof(scene_tri) - 1);
+    __builtin_prefetch(&c->tflags[tri]);
+}
+
 /* What happens to a transformed triangle after lighting. */
 enum { FATE_REJECT, FATE_CULL, FATE_CLIP, FATE_DRAW };
 

@@ -142,6 +142,13 @@ double rast_ctx_far(const rast_ctx *ctx);
 int rast_draw(const rast_ctx *ctx, const uint32_t *tris, size_t n,
               const rast_target *t, rast_counts *c);
 
+/* A hint, with no effect on any result: triangle tri will be drawn soon,
+ * so start bringing what rast_draw reads of it into the host's cache. For
+ * a caller that draws one triangle at a time between other work (a
+ * simulated node polling between triangles), where the hardware cannot
+ * guess the next one. Out-of-range indices are ignored. */
+void rast_prefetch(const rast_ctx *ctx, size_t tri);
+
 /* The colours (0..1, RGB per vertex) rast_draw's lighting gives the three
  * vertices of triangle tri, lit from its front (the side its vertex
  * normals point to) or, with back, from the other side. Counts nothing.
