@@ -3,6 +3,10 @@
 # `deltasim render tree` and a 512-node DPFSL frame of the tree, both timed
 # whole (scene generation included) on the host. Prints both wall times,
 # their ratio (target <= 2) and the run's peak memory (target < 1 GiB).
+# Then the same pair with glibc's malloc on transparent huge pages
+# (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): where first-touch page faults
+# are dear (a virtual machine), they are most of `render`'s time, and this
+# second ratio is the one closer to a host where they are cheap.
 set -u
 DS=${DS:-./deltasim}
 
@@ -25,3 +29,12 @@ echo "render tree (serial):         $render_s s host"
 echo "run tree, 512 nodes, dpfsl:   $run_s s host ($events events)"
 echo "ratio run / render:           $ratio (target <= 2)"
 echo "run peak memory:              $(printf '%.0f' "$rss") MB (target < 1024)"
+
+thp=$(sed -n 's/.*\[\(.*\)\].*/\1/p' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null)
+export GLIBC_TUNABLES=glibc.malloc.hugetlb=1
+render_h=$(wall "$DS" render tree --json)
+run_h=$(wall "$DS" run tree --procs 512 --scheme dpfsl --json)
+unset GLIBC_TUNABLES
+ratio_h=$(awk -v a="$run_h" -v b="$render_h" 'BEGIN { printf "%.2f", a / b }')
+echo "malloc on huge pages (glibc.malloc.hugetlb=1, kernel THP: ${thp:-unknown}):"
+echo "  render $render_h s, run $run_h s, ratio $ratio_h"

@@ -950,6 +950,33 @@ Test(render, deterministic_frame_and_counts) {
     scene_free(&s);
 }
 
+/* rast_prefetch is a hint only: drawing one triangle at a time with a
+ * prefetch of the next (in range or not) gives the frame and counts of
+ * one call over them all. */
+Test(render, prefetch_changes_nothing) {
+    scene s;
+    load_teapot(&s, 6, true);
+    char err[128];
+    rast_ctx *ctx = rast_prepare(&s, 80, 80, err, sizeof err);
+    cr_assert(ctx, "%s", err);
+    rast_frame a, b;
+    rast_counts ca = {0}, cb = {0};
+    render_full(ctx, s.ntris, &a, &ca);
+    cr_assert_eq(rast_frame_init(&b, 80, 80), 0);
+    rast_target t = {.frame = &b};
+    for (uint32_t i = 0; i < s.ntris; i++) {
+        rast_prefetch(ctx, (size_t)i + 1);   /* the last one is out of range */
+        rast_prefetch(ctx, SIZE_MAX);
+        cr_assert_eq(rast_draw(ctx, &i, 1, &t, &cb), 0);
+    }
+    expect_same_frame(&a, &b);
+    cr_assert_eq(memcmp(&ca, &cb, sizeof ca), 0);
+    rast_frame_free(&a);
+    rast_frame_free(&b);
+    rast_ctx_free(ctx);
+    scene_free(&s);
+}
+
 Test(render, bad_views_are_refused) {
     scene s;
     hand_scene(&s, 1, false);
