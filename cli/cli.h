@@ -43,6 +43,9 @@ extern const char cli_scene_usage[];
  * (stored in o->source), or an error printed for an unknown option or a
  * second scene. Returns 0, or -1 after the message. */
 int cli_scene_word(scene_options *o, const char *cmd, const char *word);
+/* Load the scene the options name into s; on failure print the loader's
+ * message (file, line and value) and return -1. */
+int cli_scene_load(const scene_options *o, scene *s);
 
 /* The subcommands. */
 int cmd_scene(int argc, char **argv);

@@ -121,10 +121,7 @@ int cmd_render(int argc, char **argv) {
     }
     scene s;
     char err[512];
-    if (scene_load(&o, &s, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_scene_load(&o, &s)) return CLI_USAGE;
     /* one side given: keep the view's aspect ratio */
     if (width && !height)
         height = (int)(((long long)width * s.view.height + s.view.width / 2) / s.view.width);

@@ -242,10 +242,7 @@ int cmd_run(int argc, char **argv) {
         return CLI_USAGE;
     }
     scene s;
-    if (scene_load(&so, &s, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_scene_load(&so, &s)) return CLI_USAGE;
     comp_config cc = {.s = &s, .mc = &mc, .rows = rows, .cols = cols, .scheme = scheme,
                       .deal = scene_deal_granularity(&so), .opt = fo.opt, .want_image = true};
     cli_frame_size(&fo, &s, &cc.width, &cc.height);

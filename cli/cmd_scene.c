@@ -120,10 +120,7 @@ int cmd_scene(int argc, char **argv) {
     }
     scene s;
     char err[512];
-    if (scene_load(&o, &s, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_scene_load(&o, &s)) return CLI_USAGE;
     int rc = CLI_OK;
     if (nff_out && scene_nff_write_file(&s, nff_out, err, sizeof err)) {
         cli_error("%s", err);

@@ -152,8 +152,7 @@ int cmd_sweep(int argc, char **argv) {
             }
         }
     scene s;
-    if (scene_load(&so, &s, err, sizeof err)) {
-        cli_error("%s", err);
+    if (cli_scene_load(&so, &s)) {
         free(cells);
         return CLI_USAGE;
     }

@@ -94,3 +94,13 @@ int cli_scene_word(scene_options *o, const char *cmd, const char *word) {
     o->source = word;
     return 0;
 }
+
+/* Load the options' scene or say why not; see cli.h. */
+int cli_scene_load(const scene_options *o, scene *s) {
+    char err[512];
+    if (scene_load(o, s, err, sizeof err)) {
+        cli_error("%s", err);
+        return -1;
+    }
+    return 0;
+}
