@@ -126,8 +126,8 @@ static int section_index(const char *s) {
 }
 
 /* inih's reader: hand out the next line of the text and count it. Lines
- * longer than inih's buffer and unknown section headers are reported here,
- * where the line number is known. */
+ * longer than inih's buffer and unknown or unclosed section headers are
+ * reported here, where the line number is known. */
 static char *reader(char *str, int num, void *stream) {
     parse_state *st = stream;
     if (!*st->pos) return NULL;
@@ -159,6 +159,11 @@ static char *reader(char *str, int num, void *stream) {
                         sec, st->section_line[si]);
             else
                 st->section_line[si] = st->line;
+        } else {
+            /* inih would note this line and go on under the previous
+             * section, so that its keys were blamed instead */
+            size_t n = strcspn(p, "\r\n");
+            fail_at(st, st->line, "section header '%.*s' lacks its ']'", (int)(n < 40 ? n : 40), p);
         }
     }
     return str;

@@ -184,6 +184,16 @@ Test(machine_config, unknown_section_is_an_error) {
     expect_error("[pixels]", "[pixel]", "unknown section [pixel]", NULL);
 }
 
+/* A header without its ']' is blamed on its own line, not on the first
+ * key below it that the previous section does not know. */
+Test(machine_config, unclosed_section_header_names_its_line) {
+    char *src = slurp("machine/delta.ini");
+    char want[32];
+    snprintf(want, sizeof want, "t.ini:%d:", line_of(src, "[costs]"));
+    free(src);
+    expect_error("[costs]", "[costs", want, "section header '[costs' lacks its ']'");
+}
+
 Test(machine_config, any_positive_cycles_accepted_with_decimals) {
     char *text = variant("pixel_merge_cycles", "pixel_merge_cycles = 123456.789");
     machine_config c;
