@@ -17,7 +17,7 @@ int cli_atomic_open(cli_atomic *a, const char *path, char *err, size_t errlen) {
     }
     a->f = fopen(a->tmp, "w");
     if (!a->f) {
-        snprintf(err, errlen, "%s: cannot write: %s", a->tmp, strerror(errno));
+        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
         return -1;
     }
     return 0;

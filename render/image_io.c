@@ -321,7 +321,7 @@ int img_write_png(const char *path, const rast_frame *f, const float bg[3],
     }
     FILE *fp = fopen(tmp, "wb");
     if (!fp) {
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+        snprintf(err, errlen, "%s: cannot write PNG: %s", path, strerror(errno));
         goto out;
     }
     int enc = png_encode(fp, w, h, rp);

@@ -61,3 +61,7 @@ expect_status render_bad_view 2 "$DS" render "$TMP/badview.nff" -o "$TMP/bad.exr
 if ls "$TMP"/bad.* >/dev/null 2>&1; then fail render_bad_nothing_written "output written on bad input"
 else pass render_bad_nothing_written; fi
 expect_status render_bad_dir 1 "$DS" render teapot --size 2 -o "$TMP/nodir/x.exr"
+expect_match render_bad_dir_names_file "$TMP/err" "nodir/x\\.exr: cannot write"
+# the message names the file asked for, not the temporary it goes through
+expect_status render_bad_png_dir 1 "$DS" render teapot --size 2 --png "$TMP/nodir/x.png"
+expect_match render_bad_png_names_file "$TMP/err" "nodir/x\\.png: cannot write PNG"
