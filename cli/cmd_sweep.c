@@ -31,14 +31,24 @@ static void usage(FILE *f) {
             cli_scene_usage, cli_frame_usage);
 }
 
-/* Split a comma list into at most MAX_LIST items (s is modified). Returns
- * the count, or -1 for an empty item or too many. */
-static int split(char *s, char **items) {
+/* Split option opt's comma list s into at most MAX_LIST items (s is
+ * modified). Returns the count, or -1 after naming the option, its value
+ * and what is wrong (an empty item, too many). */
+static int split(const char *opt, char *s, char **items) {
+    char whole[256];
+    snprintf(whole, sizeof whole, "%s", s);
     int n = 0;
     for (char *tok = s;; ) {
         char *comma = strchr(tok, ',');
         if (comma) *comma = '\0';
-        if (!*tok || n == MAX_LIST) return -1;
+        if (!*tok) {
+            cli_error("sweep: %s '%s': an empty item", opt, whole);
+            return -1;
+        }
+        if (n == MAX_LIST) {
+            cli_error("sweep: %s '%s': more than %d items", opt, whole, MAX_LIST);
+            return -1;
+        }
         items[n++] = tok;
         if (!comma) break;
         tok = comma + 1;
@@ -113,11 +123,9 @@ int cmd_sweep(int argc, char **argv) {
         return CLI_USAGE;
     }
     char *schemes[MAX_LIST], *plist[MAX_LIST];
-    int ns = split(schemes_arg, schemes), np = split(procs_arg, plist);
-    if (ns < 0 || np < 0) {
-        cli_error("sweep: --schemes and --procs take 1..%d comma-separated items", MAX_LIST);
-        return CLI_USAGE;
-    }
+    int ns = split("--schemes", schemes_arg, schemes);
+    int np = ns < 0 ? -1 : split("--procs", procs_arg, plist);
+    if (ns < 0 || np < 0) return CLI_USAGE;
     char err[4096];
     machine_config mc;
     if (machine_config_find(fo.machine, &mc, err, sizeof err)) {

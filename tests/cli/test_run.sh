@@ -124,3 +124,6 @@ expect_status sweep_table 0 "$DS" sweep teapot --size 4 --width 32 --schemes dpf
 expect_match sweep_table_row "$TMP/out" '^dpf +4 +2x2'
 expect_status sweep_bad_procs 2 "$DS" sweep teapot --schemes bswap --procs 8,24
 expect_status sweep_bad_list 2 "$DS" sweep teapot --schemes dpfl, --procs 8
+expect_match sweep_bad_list_says_why "$TMP/err" "--schemes 'dpfl,': an empty item"
+expect_status sweep_empty_procs 2 "$DS" sweep teapot --schemes dpfl --procs 8,,16
+expect_match sweep_empty_procs_says_why "$TMP/err" "--procs '8,,16': an empty item"
