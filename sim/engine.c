@@ -206,13 +206,13 @@ static void report_procs(const sim_engine *eng, strbuf *b)
             sb_printf(b, "sleeping until %lld ps\n", (long long)p->clock);
             break;
         case SIM_P_POLLING:
-            sb_printf(b, "polling: %s\n", p->why);
+            sb_printf(b, "polling: %.*s\n", SIM_WHY_BYTES - 1, sim_proc_why(p));
             break;
         case SIM_P_WAITING:
-            sb_printf(b, "%s\n", p->why);
+            sb_printf(b, "%s\n", sim_proc_why(p));
             break;
         case SIM_P_WAKING:
-            sb_printf(b, "woken, about to run (was: %s)\n", p->why);
+            sb_printf(b, "woken, about to run (was: %s)\n", sim_proc_why(p));
             break;
         case SIM_P_ABORTED:
             sb_printf(b, "aborted the run\n");

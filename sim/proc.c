@@ -29,6 +29,7 @@ static void copy_why(sim_proc *p, const char *why)
         for (; why[i] && i + 1 < SIM_WHY_BYTES; i++)
             p->why[i] = why[i];
     p->why[i] = 0;
+    p->why_ref = NULL;
 }
 
 /* Every stack is mapped this much larger than asked, and a process starts
@@ -145,9 +146,11 @@ sim_proc *sim_spawn(sim_engine *eng, const char *name, sim_proc_fn body,
     if (start < eng->now)
         sim_fatal("process '%s' spawned to start at t=%lld ps, before now "
                   "(t=%lld ps)", name, (long long)start, (long long)eng->now);
-    sim_proc *p = calloc(1, sizeof *p);
+    size_t bytes = (sizeof(sim_proc) + 63) / 64 * 64;   /* aligned_alloc's rule */
+    sim_proc *p = aligned_alloc(64, bytes);
     if (!p)
         sim_fatal("out of memory");
+    memset(p, 0, sizeof *p);
     p->eng = eng;
     p->name = sim_strdup_printf("%s", name ? name : "?");
     p->body = body;
@@ -249,8 +252,7 @@ void sim_poll_charge(sim_proc *p, sim_time dt, const char *why)
         return;
     }
     p->clock += dt;
-    if (why != p->why)
-        copy_why(p, why);
+    p->why_ref = why ? why : "";
     p->poll_pending = true;
 }
 

@@ -111,7 +111,10 @@ void sim_poll_yield(sim_proc *p, sim_time dt, const char *why);
 /* [proc] The same without yielding: charge dt (> 0) for a poll that found
  * nothing; the process's next sync is then counted as a fruitless poll's
  * wake, unless it charges other work (sim_charge with dt > 0) before. A
- * program that polls between units of work costs one yield per unit. */
+ * program that polls between units of work costs one yield per unit. Unlike
+ * the other calls, it keeps `why` by reference (it runs once per unit of
+ * work): the text must stay valid and unchanged until the process's next
+ * [proc] call, or to the end of the run if it polls last. */
 void sim_poll_charge(sim_proc *p, sim_time dt, const char *why);
 
 /* [proc] Mark a state change for the hooks (Render, Compose, ...). */

@@ -23,21 +23,27 @@ typedef enum sim_pstate {
     SIM_P_DONE        /* body returned */
 } sim_pstate;
 
+/* The fields every turn of a process touches come first, in one cache
+ * line (the struct is allocated line-aligned): with hundreds of processes
+ * taking turns, a descriptor is cold each time its process resumes. */
 struct sim_proc {
     sim_engine *eng;
-    char *name;
-    int index;
+    sim_time clock;         /* local clock, >= eng->now while running */
     sim_pstate state;
     bool signalled;         /* how the last sim_wait ended */
     bool poll_pending;      /* sim_poll_charge since the last real work:
                                the next sync is a fruitless poll's wake */
+    const char *why_ref;    /* sim_poll_charge's text, kept by reference
+                               (copying it would touch two more lines per
+                               poll); NULL: why[] holds the text */
+    sim_ctx ctx;
+    char *name;
+    int index;
     sim_proc_fn body;
     void *arg;
-    sim_time clock;         /* local clock, >= eng->now while running */
     sim_cond *cond;         /* the condition waited on (SIM_P_WAITING) */
     sim_proc *wprev, *wnext;
     sim_event_id timeout;   /* pending timeout of the current wait, or 0 */
-    sim_ctx ctx;
     sim_stack stack;
     char why[SIM_WHY_BYTES];
 };
@@ -64,6 +70,12 @@ struct sim_engine {
     sim_stack *pool;        /* stacks of finished processes, for reuse */
     int npool, pool_cap;
 };
+
+/* What a process waits or polls for, for reports. */
+static inline const char *sim_proc_why(const sim_proc *p)
+{
+    return p->why_ref ? p->why_ref : p->why;
+}
 
 /* Event callbacks that resume processes (proc.c); the loop recognizes
  * sim_ev_poll to detect livelock. */
