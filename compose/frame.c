@@ -197,7 +197,8 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
         rc = COMP_FAILED;
         goto out;
     }
-    sh.nodes = calloc((size_t)sh.procs, sizeof *sh.nodes);
+    sh.nodes = aligned_alloc(_Alignof(comp_node), (size_t)sh.procs * sizeof *sh.nodes);
+    if (sh.nodes) memset(sh.nodes, 0, (size_t)sh.procs * sizeof *sh.nodes);
     if (!sh.nodes) {
         snprintf(err, errlen, "out of memory for %d nodes", sh.procs);
         rc = COMP_FAILED;

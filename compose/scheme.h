@@ -60,14 +60,17 @@ typedef struct comp_pending {
     uint64_t mem;
 } comp_pending;
 
+/* Line-aligned, with what a DPFS node's every turn touches first (the
+ * array of nodes is allocated line-aligned): hundreds of nodes take turns,
+ * so each finds its own descriptor cold. */
 struct comp_node {
-    comp_shared *sh;
+    _Alignas(64) comp_shared *sh;
     nx_node *nx;
-    int rank, row, col;
     uint32_t *tris;
     size_t ntris;
-    comp_counts cnt;            /* cumulative                              */
     uint64_t charged_mc;        /* mcycles of cnt already charged          */
+    int rank, row, col;
+    comp_counts cnt;            /* cumulative                              */
     rast_frame region;          /* holds the node's final region           */
     comp_pending *pend;         /* FIFO of sends in flight                 */
     size_t npend, pend_head, pend_cap;

@@ -11,6 +11,7 @@
 #include "machine/nx.h"
 
 #include <inttypes.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,15 +54,25 @@ struct nx_req {
     nx_req *next;               /* in the posted list                     */
 };
 
+/* A polling node touches its descriptor on every turn, and with hundreds
+ * of nodes taking turns the descriptor is cold each time: what a turn uses
+ * (probe, state mark, charge) comes first, in the first lines of a
+ * line-aligned struct (nx_stats begins with its per-turn counters). */
 struct nx_node {
-    machine *m;
-    int rank;
+    _Alignas(64) machine *m;
     sim_proc *proc;
+    nx_msg *unexp_head, *unexp_tail;
+    sim_time state_since;
+    int state;                  /* index into machine labels, -1 none     */
+    int rank;
+    long probe_why_type;        /* the type probe_why was formatted for   */
+    uint64_t declared;          /* nx_mem_charge minus release            */
+    nx_stats st;
+    sim_time state_ps[MAX_STATES];
     nx_program prog;
     void *arg;
     sim_cond cond;
     nx_req *posted_head, *posted_tail;
-    nx_msg *unexp_head, *unexp_tail;
     nx_req **ids;               /* id - 1 -> request                      */
     long nids, ids_cap;
     long *free_ids;
@@ -72,13 +83,8 @@ struct nx_node {
     size_t info_host;
     void *take_buf;
     size_t take_bytes;
-    int state;                  /* index into machine labels, -1 none     */
-    sim_time state_since;
-    sim_time state_ps[MAX_STATES];
-    uint64_t declared;          /* nx_mem_charge minus release           */
-    nx_stats st;
-    char probe_why[48];         /* "iprobe(...)" of probe_why_type, kept  */
-    long probe_why_type;        /* so a polling loop formats it once     */
+    char probe_why[48];         /* "iprobe(...)", formatted once for a
+                                   polling loop (see probe_why_type)      */
 };
 
 struct machine {
@@ -112,7 +118,9 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
     m->ps_per_mc = d && 1000000000000ull % d == 0 ? 1000000000000ull / d : 0;
     m->net = net_create(eng, cfg, rows, cols);
     m->n = rows * cols;
-    m->nodes = m->net ? calloc((size_t)m->n, sizeof *m->nodes) : NULL;
+    m->nodes = m->net ? aligned_alloc(_Alignof(nx_node), (size_t)m->n * sizeof *m->nodes)
+                      : NULL;
+    if (m->nodes) memset(m->nodes, 0, (size_t)m->n * sizeof *m->nodes);
     if (!m->nodes) {
         net_destroy(m->net);
         free(m);
@@ -125,6 +133,7 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
         n->state = -1;
         n->info_node = -1;
         n->info_type = -1;
+        n->probe_why_type = LONG_MIN;   /* no type: format at the first probe */
         sim_cond_init(&n->cond);
         n->st.mem_used = n->st.mem_peak = cfg->mem.reserve_bytes;
         n->st.mem_peak_what = "reserve";
@@ -779,7 +788,7 @@ int nx_iprobe(nx_node *n, long type) {
         n->info_host = msg->host_bytes;
         return 1;
     }
-    if (!n->probe_why[0] || n->probe_why_type != type) {
+    if (n->probe_why_type != type) {
         char t[32];
         snprintf(n->probe_why, sizeof n->probe_why, "iprobe(%s)",
                  type_text(type, t, sizeof t));

@@ -91,13 +91,15 @@ typedef enum nx_call {
 const char *nx_call_name(nx_call c);
 
 typedef struct nx_stats {
+    /* first the counters a polling node updates on every turn */
+    uint64_t probes;
+    sim_time nx_cpu_ps;                  /* NX software charged            */
+    sim_time compute_ps;                 /* charged by the program         */
+    uint64_t probes_found, msgdone_polls;
     uint64_t msgs_sent, bytes_sent;      /* user messages, simulated bytes */
     uint64_t msgs_recv, bytes_recv;
     uint64_t sys_msgs;                   /* gsync's messages, both ways    */
-    uint64_t probes, probes_found, msgdone_polls;
     sim_time blocked_ps[NX_NCALLS];      /* waiting inside each call       */
-    sim_time nx_cpu_ps;                  /* NX software charged            */
-    sim_time compute_ps;                 /* charged by the program         */
     sim_time contention_ps;              /* network delay beyond idle, own sends */
     sim_time finish;                     /* local clock at return          */
     bool finished;
