@@ -155,16 +155,7 @@ static void bswap_node(comp_node *cn) {
         comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix))
         comp_fail(cn, "out of host memory");
 
-    nx_set_state(cn->nx, COMP_STATE_RENDER);
-    rast_frame *f = comp_scratch_take(cn);
-    cn->cnt.r.pix_cleared += full;
-    comp_charge(cn);
-    rast_target t = {.frame = f};
-    if (rast_draw(sh->ctx, cn->tris, cn->ntris, &t, &cn->cnt.r))
-        comp_fail(cn, "rasterization failed");
-    comp_charge(cn);
-    if (comp_scan(f, &whole, -1, &list, true)) comp_fail(cn, "out of host memory scanning");
-    comp_scratch_return(cn);
+    comp_render_full(cn, &whole, -1, &list);
 
     rect cur = {0, 0, W, H};
     for (int k = 0; (1 << k) < sh->procs; k++) {

@@ -29,16 +29,7 @@ static void direct_node(comp_node *cn) {
     if (!bufs || comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix))
         comp_fail(cn, "out of host memory for the buffers");
 
-    nx_set_state(cn->nx, COMP_STATE_RENDER);
-    rast_frame *f = comp_scratch_take(cn);
-    cn->cnt.r.pix_cleared += full;
-    comp_charge(cn);
-    rast_target t = {.frame = f};
-    if (rast_draw(sh->ctx, cn->tris, cn->ntris, &t, &cn->cnt.r))
-        comp_fail(cn, "rasterization failed");
-    comp_charge(cn);
-    if (comp_scan(f, &sh->final, -1, bufs, true)) comp_fail(cn, "out of host memory scanning");
-    comp_scratch_return(cn);
+    comp_render_full(cn, &sh->final, -1, bufs);
     uint64_t packed = 0;
     for (int i = 0; i < P; i++)
         if (i != cn->rank) packed += bufs[i].n;

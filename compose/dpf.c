@@ -63,18 +63,8 @@ void comp_dpf_node(comp_node *cn) {
     rast_pixbuf *b1 = comp_bufs_new((size_t)C), *b2 = comp_bufs_new((size_t)R);
     if (!b1 || !b2) comp_fail(cn, "out of host memory for the buffers");
 
-    /* render the whole frame, then scan and pack it by first-phase partner
-     * (no yield in between: the host frame is the shared scratch) */
-    nx_set_state(cn->nx, COMP_STATE_RENDER);
-    rast_frame *f = comp_scratch_take(cn);
-    cn->cnt.r.pix_cleared += full;
-    comp_charge(cn);
-    rast_target t = {.frame = f};
-    if (rast_draw(sh->ctx, cn->tris, cn->ntris, &t, &cn->cnt.r))
-        comp_fail(cn, "rasterization failed");
-    comp_charge(cn);
-    if (comp_scan(f, &sh->phase1, -1, b1, true)) comp_fail(cn, "out of host memory scanning");
-    comp_scratch_return(cn);
+    /* render the whole frame, then scan and pack it by first-phase partner */
+    comp_render_full(cn, &sh->phase1, -1, b1);
     uint64_t packed = records(b1, C, cn->col);
     cn->cnt.r.pix_scanned += full;
     cn->cnt.pix_packed += packed;
