@@ -131,15 +131,6 @@ static void watch_network(void *ud, const net *n) {
     if (w->want_links) w->links_ok = links_capture(&w->lk, n) == 0;
 }
 
-/* A whole number in [lo, hi] from v, or -1. */
-static long long count_arg(const char *v, long long lo, long long hi) {
-    char *end;
-    errno = 0;
-    long long x = strtoll(v, &end, 10);
-    if (!*v || *end || errno || x < lo || x > hi) return -1;
-    return x;
-}
-
 /* Parse a processor count. */
 static int procs_arg(const char *v) {
     char *end;
@@ -155,7 +146,7 @@ int cmd_run(int argc, char **argv) {
     cli_frame_opts fo = {0};
     const char *scheme = NULL, *mesh = NULL, *exr_out = NULL, *png_out = NULL;
     const char *trace_out = NULL, *timeline_out = NULL, *links_out = NULL, *links_csv = NULL, *mosaic_out = NULL;
-    long long trace_max = 0, mosaic_width = 0;
+    int trace_max = 0, mosaic_width = 0;
     links_metric metric = LINKS_BYTES;
     int procs = 0;
     bool json = false;
@@ -196,19 +187,11 @@ int cmd_run(int argc, char **argv) {
             else if (!strcmp(a, "--links-csv")) links_csv = v;
             else if (!strcmp(a, "--mosaic")) mosaic_out = v;
             else if (!strcmp(a, "--trace-max")) {
-                trace_max = count_arg(v, 1, UINT32_MAX);
-                if (trace_max < 0) {
-                    cli_error("run: --trace-max '%s': expected a whole number 1..%u", v,
-                              UINT32_MAX);
+                if (cli_parse_int("run: --trace-max", v, 1, INT_MAX, &trace_max))
                     return CLI_USAGE;
-                }
             } else if (!strcmp(a, "--mosaic-width")) {
-                mosaic_width = count_arg(v, 64, RAST_MAX_SIDE);
-                if (mosaic_width < 0) {
-                    cli_error("run: --mosaic-width '%s': expected a whole number 64..%d", v,
-                              RAST_MAX_SIDE);
+                if (cli_parse_int("run: --mosaic-width", v, 64, RAST_MAX_SIDE, &mosaic_width))
                     return CLI_USAGE;
-                }
             } else if (!strcmp(a, "--links-metric")) {
                 if (links_metric_parse(v, &metric)) {
                     cli_error("run: --links-metric '%s': expected bytes or busy", v);
@@ -305,7 +288,7 @@ int cmd_run(int argc, char **argv) {
     }
     if (status == CLI_OK && mosaic_out) {
         rast_ctx *ctx = rast_prepare(&s, img.width, img.height, err, sizeof err);
-        if (!ctx || mosaic_write(&s, ctx, rows, cols, cc.deal, &img, (int)mosaic_width,
+        if (!ctx || mosaic_write(&s, ctx, rows, cols, cc.deal, &img, mosaic_width,
                                  mosaic_out, err, sizeof err)) {
             cli_error("%s", err);
             status = CLI_INTERNAL;
