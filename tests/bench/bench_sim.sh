@@ -7,8 +7,13 @@
 # (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): where first-touch page faults
 # are dear (a virtual machine), they are most of `render`'s time, and this
 # second ratio is the one closer to a host where they are cheap.
+# Each time is the best of BENCH_ROUNDS (default 3) rounds, each round
+# running the four commands once, so that a slow spell of a shared host
+# hits them alike.
 set -u
 DS=${DS:-./deltasim}
+rounds=${BENCH_ROUNDS:-3}
+case $rounds in '' | *[!0-9]* | 0) echo "bench-sim: BENCH_ROUNDS must be 1 or more" >&2; exit 2 ;; esac
 
 # wall CMD...: host seconds of one run of CMD (stdout discarded).
 wall() {
@@ -19,22 +24,28 @@ wall() {
     awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'
 }
 
-render_s=$(wall "$DS" render tree --json)
+# best OLD NEW: the smaller of two times (OLD empty: NEW).
+best() {
+    awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", (a != "" && a + 0 < b + 0) ? a : b }'
+}
+
 run_json=$("$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
-run_s=$(wall "$DS" run tree --procs 512 --scheme dpfsl --json)
+render_s= run_s= render_h= run_h=
+for ((r = 0; r < rounds; r++)); do
+    render_s=$(best "$render_s" "$(wall "$DS" render tree --json)") || exit 1
+    run_s=$(best "$run_s" "$(wall "$DS" run tree --procs 512 --scheme dpfsl --json)") || exit 1
+    render_h=$(best "$render_h" "$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 wall "$DS" render tree --json)") || exit 1
+    run_h=$(best "$run_h" "$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 wall "$DS" run tree --procs 512 --scheme dpfsl --json)") || exit 1
+done
 rss=$(printf '%s\n' "$run_json" | grep -o '"host_peak_rss_mb": [0-9.e+]*' | sed 's/.*: //')
 events=$(printf '%s\n' "$run_json" | grep -o '"events": [0-9]*' | sed 's/.*: //')
 ratio=$(awk -v a="$run_s" -v b="$render_s" 'BEGIN { printf "%.2f", a / b }')
+ratio_h=$(awk -v a="$run_h" -v b="$render_h" 'BEGIN { printf "%.2f", a / b }')
+thp=$(sed -n 's/.*\[\(.*\)\].*/\1/p' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null)
+echo "best of $rounds rounds"
 echo "render tree (serial):         $render_s s host"
 echo "run tree, 512 nodes, dpfsl:   $run_s s host ($events events)"
 echo "ratio run / render:           $ratio (target <= 2)"
 echo "run peak memory:              $(printf '%.0f' "$rss") MB (target < 1024)"
-
-thp=$(sed -n 's/.*\[\(.*\)\].*/\1/p' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null)
-export GLIBC_TUNABLES=glibc.malloc.hugetlb=1
-render_h=$(wall "$DS" render tree --json)
-run_h=$(wall "$DS" run tree --procs 512 --scheme dpfsl --json)
-unset GLIBC_TUNABLES
-ratio_h=$(awk -v a="$run_h" -v b="$render_h" 'BEGIN { printf "%.2f", a / b }')
 echo "malloc on huge pages (glibc.malloc.hugetlb=1, kernel THP: ${thp:-unknown}):"
 echo "  render $render_h s, run $run_h s, ratio $ratio_h"
