@@ -810,10 +810,9 @@ static inline double clip_det(v4f cx, v4f cy, v4f cw) {
  * KB, and a simulated node that draws one triangle per turn finds every
  * line of that frame gone from the cache (cachegrind: a quarter of the
  * 512-node DPFSL run's data misses). */
-static __attribute__((noinline)) int draw_clipped(const rast_ctx *c, v4f cx, v4f cy, v4f cw,
-                        const float col[3][3], int codes,
-                        uint32_t tri, const rast_target *t, const trect *tr,
-                        rast_counts *cnt) {
+static __attribute__((noinline)) int
+draw_clipped(const rast_ctx *c, v4f cx, v4f cy, v4f cw, const float col[3][3], int codes,
+             uint32_t tri, const rast_target *t, const trect *tr, rast_counts *cnt) {
     cvert poly[12];
     for (int k = 0; k < 3; k++) {
         poly[k].x = cx[k];
