@@ -53,7 +53,7 @@ int cli_scene_option(scene_options *o, int argc, char **argv, int *i) {
     } else if (match(arg, "--size", true, argc, argv, i, &value, &used)) {
         long v = positive(value);
         if (v < 0) {
-            cli_error("--size: expected a whole number of 1 or more, found '%s'",
+            cli_error("--size: expected a whole number from 1 to %d, found '%s'", INT_MAX,
                       value ? value : "(nothing)");
             return -1;
         }
@@ -61,7 +61,7 @@ int cli_scene_option(scene_options *o, int argc, char **argv, int *i) {
     } else if (match(arg, "--deal", true, argc, argv, i, &value, &used)) {
         long v = positive(value);
         if (v < 0) {
-            cli_error("--deal: expected a granularity of 1 or more triangles, found '%s'",
+            cli_error("--deal: expected a granularity of 1 to %d triangles, found '%s'", INT_MAX,
                       value ? value : "(nothing)");
             return -1;
         }
