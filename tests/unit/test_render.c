@@ -9,6 +9,7 @@
 
 #include "render/rast.h"
 #include "scenes/scene.h"
+#include "tests/unit/render_support.h"
 
 /* ------------------------------------------------------------ helpers */
 
@@ -184,25 +185,6 @@ static void load_teapot(scene *s, int size, bool board) {
     cr_assert_eq(scene_load(&o, s, err, sizeof err), 0, "%s", err);
 }
 
-/* How many of the n triangles listed (NULL: 0 .. n-1) are not degenerate
- * in world space (the same float test as rast_prepare's). */
-static uint64_t nondegenerate(const scene *s, const uint32_t *idx, size_t n) {
-    uint64_t k = 0;
-    for (size_t i = 0; i < n; i++) {
-        const scene_tri *t = &s->tris[idx ? idx[i] : i];
-        float e1[3], e2[3];
-        for (int j = 0; j < 3; j++) {
-            e1[j] = t->p[1][j] - t->p[0][j];
-            e2[j] = t->p[2][j] - t->p[0][j];
-        }
-        float x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
-              z = e1[0] * e2[1] - e1[1] * e2[0];
-        float len = sqrtf(x * x + y * y + z * z);
-        k += len > 0.0f && isfinite(len);
-    }
-    return k;
-}
-
 /* ------------------------------------------------------------ fill rule */
 
 Test(render, icosphere_watertight_one_sided) {
@@ -211,9 +193,7 @@ Test(render, icosphere_watertight_one_sided) {
     icosphere(&s, 3, 1.0f);
     /* camera off-axis so that edges cross pixel rows at all slopes */
     s.view = (scene_view){{1.3f, 2.1f, 4.7f}, {0.02f, -0.03f, 0.01f}, {0, 1, 0}, 40.0f, 1.0f, 96, 96};
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_counts c = {0};
     int *cnt = fragment_counts(ctx, s.ntris, &c);
     /* the silhouette: a circle of angular radius asin(r / d) */
@@ -262,9 +242,7 @@ Test(render, icosphere_two_sided_covers_twice) {
     hand_scene(&s, 20 * 256, true);
     icosphere(&s, 2, 1.0f);
     s.view = (scene_view){{0.4f, -0.7f, 4.0f}, {0, 0, 0}, {0, 1, 0}, 45.0f, 1.0f, 64, 64};
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_counts c = {0};
     int *cnt = fragment_counts(ctx, s.ntris, &c);
     size_t twice = 0;
@@ -309,9 +287,7 @@ Test(render, fan_and_grid_cover_each_centre_once) {
             }
         }
     s.view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_counts c = {0};
     int *cnt = fragment_counts(ctx, s.ntris, &c);
     for (int y = 0; y < 64; y++)
@@ -343,9 +319,7 @@ Test(render, top_left_rule_on_pixel_aligned_square) {
     add_tri(&s, a, d, c2, n, 0);
     add_tri(&s, a, c2, b, n, 1);
     s.view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_counts c = {0};
     int *cnt = fragment_counts(ctx, s.ntris, &c);
     size_t total = 0;
@@ -374,9 +348,7 @@ Test(render, nearer_wins_in_either_order) {
     float a2[3] = {-1, -1, 0.5f}, b2[3] = {1, -1, 0.5f}, c3[3] = {0, 1, 0.5f};
     add_tri(&s, a, b, c2, n, 0);     /* far, colour 0 */
     add_tri(&s, a2, b2, c3, n, 1);   /* near, colour 1 */
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_frame f1, f2;
     rast_counts c = {0};
     render_full(ctx, 2, &f1, &c);
@@ -406,9 +378,7 @@ Test(render, equal_depth_breaks_by_triangle_index) {
     add_tri(&s, a, b, c2, n, 1);
     add_tri(&s, a, b, c2, n, 0);   /* the same triangle again, other colour */
     add_tri(&s, a, b, c2, n, 1);
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     uint32_t orders[3][3] = {{0, 1, 2}, {2, 1, 0}, {1, 2, 0}};
     rast_frame ref;
     rast_counts c = {0};
@@ -432,9 +402,7 @@ Test(render, equal_depth_breaks_by_triangle_index) {
 Test(render, shuffled_order_gives_identical_frame) {
     scene s;
     load_teapot(&s, 6, true);
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 128, 96, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 128, 96);
     rast_frame ref, f;
     rast_counts c1 = {0}, c2 = {0};
     render_full(ctx, s.ntris, &ref, &c1);
@@ -461,7 +429,7 @@ Test(render, shuffled_order_gives_identical_frame) {
     cr_assert_eq(c1.tris_clipped, 0);
     cr_assert_eq(c1.tris_in, c1.tris_culled + c1.tris_rejected + c1.tris_setup);
     /* every non-degenerate triangle is transformed and lit, in any order */
-    cr_assert_eq(c1.verts_lit, 3 * nondegenerate(&s, NULL, s.ntris));
+    cr_assert_eq(c1.verts_lit, 3 * test_nondegenerate(&s, NULL, s.ntris));
     cr_assert_eq(c1.verts_lit, c2.verts_lit);
     cr_assert_eq(c1.verts_transformed, c1.verts_lit);
     cr_assert_eq(c1.light_apps, 2 * c1.verts_lit);
@@ -550,9 +518,7 @@ static void clip_scene(scene *s) {
 Test(render, clipping_stays_in_bounds_and_matches_targets) {
     scene s;
     clip_scene(&s);
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     padded full;
     padded_init(&full, 80, 60, 0, 0, 80, 60, 1);
     rast_counts c = {0};
@@ -609,9 +575,7 @@ Test(render, random_triangles_never_write_out_of_bounds) {
         add_tri(&s, p[0], p[1], p[2], n, (uint32_t)(i & 1));
     }
     s.view = (scene_view){{0.3f, 0.2f, 4}, {0, 0, 0}, {0, 1, 0}, 50.0f, 0.7f, 50, 40};
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     padded full;
     padded_init(&full, 50, 40, 0, 0, 50, 40, 1);
     rast_target t = {.frame = &full.f};
@@ -640,9 +604,7 @@ Test(render, front_follows_vertex_normals_not_winding) {
     add_tri(&s, a, c2, b, toward, 0);   /* CW, normals to the eye: drawn    */
     add_tri(&s, a, b, c2, away, 0);     /* CCW, normals away: culled        */
     add_tri(&s, a, c2, b, away, 0);     /* CW, normals away: culled         */
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     for (uint32_t i = 0; i < 4; i++) {
         rast_frame f;
         cr_assert_eq(rast_frame_init(&f, 64, 64), 0);
@@ -675,9 +637,7 @@ Test(render, two_sided_lit_from_the_side_facing_the_eye) {
     add_tri(&s, a, b, c2, toward, 0);
     add_tri(&s, a, b, c2, away, 0);
     s.lights[0].pos[2] = 1e4f;   /* light straight in front: N.L ~ 1 */
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     uint32_t col[2];
     for (uint32_t i = 0; i < 2; i++) {
         rast_frame f;
@@ -706,9 +666,7 @@ Test(render, routed_targets_merge_back_to_the_full_frame) {
     scene s;
     load_teapot(&s, 8, true);
     const int W = 96, H = 80;
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, W, H, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, W, H);
     rast_frame ref;
     rast_counts cref = {0};
     render_full(ctx, s.ntris, &ref, &cref);
@@ -788,9 +746,7 @@ Test(render, block_and_line_frames_equal_the_full_frame) {
     scene s;
     load_teapot(&s, 8, true);
     const int W = 96, H = 80;
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, W, H, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, W, H);
     rast_frame ref;
     rast_counts cref = {0};
     render_full(ctx, s.ntris, &ref, &cref);
@@ -829,9 +785,7 @@ Test(render, block_and_line_frames_equal_the_full_frame) {
 Test(render, routed_scan_sends_each_pixel_to_its_owner) {
     scene s;
     load_teapot(&s, 4, false);
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 64, 64, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 64, 64);
     rast_frame f;
     rast_counts c = {0};
     render_full(ctx, s.ntris, &f, &c);
@@ -896,9 +850,7 @@ Test(render, counts_of_one_square) {
     s.nlights = 2;
     s.lights[1] = (scene_light){{5, 5, 5}, {1, 1, 1}};
     s.view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_frame f;
     rast_counts c = {0};
     render_full(ctx, 3, &f, &c);
@@ -933,13 +885,11 @@ Test(render, counts_of_one_square) {
 Test(render, deterministic_frame_and_counts) {
     scene s;
     load_teapot(&s, 6, true);
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 80, 80, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 80, 80);
     rast_frame a, b;
     rast_counts ca = {0}, cb = {0};
     render_full(ctx, s.ntris, &a, &ca);
-    rast_ctx *ctx2 = rast_prepare(&s, 80, 80, err, sizeof err);
+    rast_ctx *ctx2 = test_prepare(&s, 80, 80);
     render_full(ctx2, s.ntris, &b, &cb);
     expect_same_frame(&a, &b);
     cr_assert_eq(memcmp(&ca, &cb, sizeof ca), 0);
@@ -956,9 +906,7 @@ Test(render, deterministic_frame_and_counts) {
 Test(render, prefetch_changes_nothing) {
     scene s;
     load_teapot(&s, 6, true);
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 80, 80, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 80, 80);
     rast_frame a, b;
     rast_counts ca = {0}, cb = {0};
     render_full(ctx, s.ntris, &a, &ca);

@@ -10,6 +10,7 @@
 
 #include "render/rast.h"
 #include "scenes/scene.h"
+#include "tests/unit/render_support.h"
 
 /* ------------------------------------------------------------ helpers */
 
@@ -69,25 +70,6 @@ static void random_scene(scene *s, size_t n, int nl) {
     memcpy(s->lights[0].pos, s->tris[0].p[1], sizeof s->lights[0].pos);   /* L = 0 */
     s->lights[nl - 1].pos[2] = -500.0f;
     s->view = (scene_view){{0, 0, 6}, {0, 0, 0}, {0, 1, 0}, 50.0f, 1.0f, 80, 64};
-}
-
-/* How many of the n triangles listed (NULL: 0 .. n-1) are not degenerate
- * in world space (the same float test as rast_prepare's). */
-static uint64_t nondegenerate(const scene *s, const uint32_t *idx, size_t n) {
-    uint64_t k = 0;
-    for (size_t i = 0; i < n; i++) {
-        const scene_tri *t = &s->tris[idx ? idx[i] : i];
-        float e1[3], e2[3];
-        for (int j = 0; j < 3; j++) {
-            e1[j] = t->p[1][j] - t->p[0][j];
-            e2[j] = t->p[2][j] - t->p[0][j];
-        }
-        float x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
-              z = e1[0] * e2[1] - e1[1] * e2[0];
-        float len = sqrtf(x * x + y * y + z * z);
-        k += len > 0.0f && isfinite(len);
-    }
-    return k;
 }
 
 /* ------------------------------------------------------------ reference */
@@ -156,9 +138,7 @@ static void ref_light(const scene *s, const scene_tri *t, bool back, float out[3
  * reference's bits. Returns how many colours were not 0 (so the test
  * can check that it compared something). */
 static size_t expect_reference_lighting(const scene *s) {
-    char err[128];
-    rast_ctx *ctx = rast_prepare(s, 64, 64, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(s, 64, 64);
     size_t lit = 0;
     for (size_t i = 0; i < s->ntris; i++)
         for (int back = 0; back < 2; back++) {
@@ -225,9 +205,7 @@ Test(render_light, two_sided_back_is_the_negated_normal) {
         t->n[v][0] = t->n[v][1] = 0.0f;
         t->n[v][2] = -1.0f;
     }
-    char err[128];
-    rast_ctx *ctx = rast_prepare(&s, 0, 0, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(&s, 0, 0);
     float front[3][3], back[3][3];
     cr_assert_eq(rast_light_tri(ctx, 1, false, front), 0);
     cr_assert_eq(rast_light_tri(ctx, 1, true, back), 0);
@@ -260,9 +238,7 @@ static void expect_same_geometry(const rast_counts *a, const rast_counts *b, con
  * Returns the full frame's counts. */
 static rast_counts expect_target_independent(const scene *s, const uint32_t *idx,
                                              size_t n, int W, int H) {
-    char err[128];
-    rast_ctx *ctx = rast_prepare(s, W, H, err, sizeof err);
-    cr_assert(ctx, "%s", err);
+    rast_ctx *ctx = test_prepare(s, W, H);
     rast_counts full = {0};
     rast_frame f;
     cr_assert_eq(rast_frame_init(&f, W, H), 0);
@@ -307,7 +283,7 @@ static rast_counts expect_target_independent(const scene *s, const uint32_t *idx
     cr_assert(rect.tris_rejected > full.tris_rejected);
     cr_assert_eq(routed.tris_setup, full.tris_setup, "every pixel is routed somewhere");
 
-    uint64_t nd = nondegenerate(s, idx, n);
+    uint64_t nd = test_nondegenerate(s, idx, n);
     cr_assert_eq(full.tris_in, n);
     cr_assert_eq(full.verts_transformed, 3 * nd);
     cr_assert_eq(full.verts_lit, 3 * nd);
@@ -327,7 +303,7 @@ Test(render_light, teapot_counts_do_not_depend_on_the_target) {
     uint32_t *idx = malloc(s.ntris * sizeof *idx);
     size_t n = scene_deal(s.ntris, 5, 3, 2, idx);
     rast_counts d = expect_target_independent(&s, idx, n, 96, 80);
-    cr_assert_eq(d.light_apps, 3 * 2 * nondegenerate(&s, idx, n));
+    cr_assert_eq(d.light_apps, 3 * 2 * test_nondegenerate(&s, idx, n));
     free(idx);
     scene_free(&s);
 }
