@@ -28,9 +28,11 @@ static inline double cli_seconds(int64_t ps) { return (double)ps / 1e12; }
 /* Print "deltasim: <message>" to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
-/* Parse a whole decimal number in [lo, hi] given for option `opt` into
- * *out. Returns 0, or -1 after printing "OPT 'TEXT': expected a whole
- * number from LO to HI". */
+/* A whole decimal number in [lo, hi] from text (all of it) into *out;
+ * 0, or -1 (nothing printed) when it is not one. */
+int cli_whole(const char *text, long lo, long hi, long *out);
+/* The same for option `opt`, into an int: -1 after printing "OPT 'TEXT':
+ * expected a whole number from LO to HI". */
 int cli_parse_int(const char *opt, const char *text, int lo, int hi, int *out);
 
 /* Scene options (--size, --board, --ground, --two-sided, --deal), the same

@@ -21,14 +21,6 @@ static void usage(FILE *f) {
                "  scene options: %s\n", cli_scene_usage);
 }
 
-/* Parse an image side 1..RAST_MAX_SIDE from s; -1 when it is not one. */
-static int side(const char *s) {
-    char *end;
-    long v = strtol(s, &end, 10);
-    if (!*s || *end || v < 1 || v > RAST_MAX_SIDE) return -1;
-    return (int)v;
-}
-
 /* Host monotonic time in seconds (a host benchmark, not simulated time). */
 static double host_seconds(void) {
     struct timespec ts;
@@ -99,14 +91,14 @@ int cmd_render(int argc, char **argv) {
             if (a[1] == 'o') exr_out = v;
             else if (!strcmp(a, "--png")) png_out = v;
             else {
-                int n = side(v);
-                if (n < 0) {
+                long n;
+                if (cli_whole(v, 1, RAST_MAX_SIDE, &n)) {
                     cli_error("render: %s '%s': expected a whole number 1..%d", a, v,
                               RAST_MAX_SIDE);
                     return CLI_USAGE;
                 }
-                if (a[2] == 'w') width = n;
-                else height = n;
+                if (a[2] == 'w') width = (int)n;
+                else height = (int)n;
             }
         } else if (cli_scene_word(&o, "render", a)) {
             usage(stderr);

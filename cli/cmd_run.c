@@ -11,7 +11,6 @@
  * The last options observe the frame (cli/trace.h, cli/links.h,
  * cli/mosaic.h, docs/tutorial.md) without changing it.
  */
-#include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -131,15 +130,6 @@ static void watch_network(void *ud, const net *n) {
     if (w->want_links) w->links_ok = links_capture(&w->lk, n) == 0;
 }
 
-/* Parse a processor count. */
-static int procs_arg(const char *v) {
-    char *end;
-    errno = 0;
-    long p = strtol(v, &end, 10);
-    if (!*v || *end || errno || p < 1 || p > INT_MAX) return -1;
-    return (int)p;
-}
-
 /* Run `deltasim run`; exit status per cli.h. */
 int cmd_run(int argc, char **argv) {
     scene_options so = {.ground = -1};
@@ -173,11 +163,12 @@ int cmd_run(int argc, char **argv) {
             }
             const char *v = argv[++i];
             if (!strcmp(a, "--procs")) {
-                procs = procs_arg(v);
-                if (procs < 0) {
+                long p;
+                if (cli_whole(v, 1, INT_MAX, &p)) {
                     cli_error("run: --procs '%s': expected a whole number of 1 or more", v);
                     return CLI_USAGE;
                 }
+                procs = (int)p;
             } else if (!strcmp(a, "--mesh")) mesh = v;
             else if (!strcmp(a, "--scheme")) scheme = v;
             else if (!strcmp(a, "-o")) exr_out = v;

@@ -9,7 +9,6 @@
  * finished cell goes to stderr. The CSV is written to a temporary name and
  * renamed; without --csv a table goes to stdout.
  */
-#include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -142,9 +141,8 @@ int cmd_sweep(int argc, char **argv) {
     for (int si = 0; si < ns; si++)
         for (int pi = 0; pi < np; pi++) {
             cli_cell *c = &cells[si * np + pi];
-            char *end;
-            long p = strtol(plist[pi], &end, 10);
-            if (!*plist[pi] || *end || p < 1 || p > INT_MAX) {
+            long p;
+            if (cli_whole(plist[pi], 1, INT_MAX, &p)) {
                 cli_error("sweep: --procs item '%s': expected a whole number of 1 or more",
                           plist[pi]);
                 free(cells);

@@ -30,12 +30,21 @@ void cli_error(const char *fmt, ...) {
     va_end(ap);
 }
 
-/* Parse a whole number of an option (cli.h). */
-int cli_parse_int(const char *opt, const char *text, int lo, int hi, int *out) {
+/* Parse a whole number (cli.h). */
+int cli_whole(const char *text, long lo, long hi, long *out) {
+    if (!text || !*text) return -1;
     char *end;
     errno = 0;
     long v = strtol(text, &end, 10);
-    if (errno || !*text || *end || v < lo || v > hi) {
+    if (errno || *end || v < lo || v > hi) return -1;
+    *out = v;
+    return 0;
+}
+
+/* Parse a whole number of an option (cli.h). */
+int cli_parse_int(const char *opt, const char *text, int lo, int hi, int *out) {
+    long v;
+    if (cli_whole(text, lo, hi, &v)) {
         cli_error("%s '%s': expected a whole number from %d to %d", opt, text, lo, hi);
         return -1;
     }

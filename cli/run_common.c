@@ -1,5 +1,4 @@
 /* run_common.c: options and helpers shared by `run` and `sweep`. */
-#include <errno.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,16 +11,6 @@
 
 const char cli_frame_usage[] =
     "--machine F  --width W  --height H  --buffer-pixels N  --max-pending N";
-
-/* A whole number in [lo, hi] from s, or -1. */
-static long number(const char *s, long lo, long hi) {
-    if (!s || !*s) return -1;
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (*end || errno == ERANGE || v < lo || v > hi) return -1;
-    return v;
-}
 
 /* See run_common.h. */
 int cli_frame_option(cli_frame_opts *o, int argc, char **argv, int *i) {
@@ -45,8 +34,8 @@ int cli_frame_option(cli_frame_opts *o, int argc, char **argv, int *i) {
         if (k == 0) {
             o->machine = v;
         } else {
-            long x = number(v, opts[k].lo, opts[k].hi);
-            if (x < 0) {
+            long x;
+            if (cli_whole(v, opts[k].lo, opts[k].hi, &x)) {
                 cli_error("%s: expected a whole number %ld..%ld, found '%s'", opts[k].name,
                           opts[k].lo, opts[k].hi, v);
                 return -1;

@@ -1,5 +1,4 @@
 /* scene_args.c: the scene options every scene-taking command shares. */
-#include <errno.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,16 +7,6 @@
 
 const char cli_scene_usage[] =
     "--size N  --board  --ground on|off  --two-sided  --deal G";
-
-/* Parse a whole number >= 1 from s; -1 when it is not one. */
-static long positive(const char *s) {
-    if (!s || !*s) return -1;
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (*end || errno == ERANGE || v < 1 || v > INT_MAX) return -1;
-    return v;
-}
 
 /* Match argv[*i] against option `name`, in the forms "NAME VALUE" and
  * "NAME=VALUE" when takes_value. Sets *value (NULL when missing).
@@ -51,16 +40,16 @@ int cli_scene_option(scene_options *o, int argc, char **argv, int *i) {
     } else if (match(arg, "--two-sided", false, argc, argv, i, &value, &used)) {
         o->two_sided = true;
     } else if (match(arg, "--size", true, argc, argv, i, &value, &used)) {
-        long v = positive(value);
-        if (v < 0) {
+        long v;
+        if (cli_whole(value, 1, INT_MAX, &v)) {
             cli_error("--size: expected a whole number from 1 to %d, found '%s'", INT_MAX,
                       value ? value : "(nothing)");
             return -1;
         }
         o->size = (int)v;
     } else if (match(arg, "--deal", true, argc, argv, i, &value, &used)) {
-        long v = positive(value);
-        if (v < 0) {
+        long v;
+        if (cli_whole(value, 1, INT_MAX, &v)) {
             cli_error("--deal: expected a granularity of 1 to %d triangles, found '%s'", INT_MAX,
                       value ? value : "(nothing)");
             return -1;
