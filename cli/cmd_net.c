@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/json.h"
 #include "machine/config.h"
 #include "machine/nx.h"
 
@@ -78,18 +79,6 @@ static int parse_sizes(const char *s, uint64_t *sizes, int *n) {
         return -1;
     }
     return 0;
-}
-
-/* Write s as a JSON string. */
-static void json_string(const char *s) {
-    putchar('"');
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') printf("\\%c", c);
-        else if (c < 0x20) printf("\\u%04x", c);
-        else putchar(c);
-    }
-    putchar('"');
 }
 
 /* A full-precision seconds value for JSON. */
@@ -181,7 +170,7 @@ static int cmd_pingpong(int argc, char **argv) {
 
     if (json) {
         printf("{\"machine\": ");
-        json_string(cfg.name);
+        cli_json_string(stdout, cfg.name);
         printf(", \"hops\": %d, \"points\": [", (int)hops);
         for (int s = 0; s < nsizes; s++)
             printf("%s{\"bytes\": %" PRIu64 ", \"hops\": %d, \"time_s\": %.17g, "
@@ -337,7 +326,7 @@ static int cmd_exchange(int argc, char **argv) {
 
     if (json) {
         printf("{\"machine\": ");
-        json_string(cfg.name);
+        cli_json_string(stdout, cfg.name);
         printf(", \"procs\": %" PRIu64 ", \"rows\": %d, \"cols\": %d, \"bytes\": %" PRIu64
                ", \"phases\": [", procs, rows, cols, bytes);
         for (int p = 0; p < 2; p++) {

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "cli/cli.h"
+#include "cli/json.h"
 #include "render/image_io.h"
 #include "render/rast.h"
 
@@ -44,18 +45,6 @@ static void json_counts(const rast_counts *c) {
            (unsigned long long)c->pix_tested, (unsigned long long)c->pix_written,
            (unsigned long long)c->pix_appended, (unsigned long long)c->pix_cleared,
            (unsigned long long)c->pix_scanned, (unsigned long long)c->pix_merged);
-}
-
-/* Write a JSON string with the escapes it may need. */
-static void json_string(const char *s) {
-    putchar('"');
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') printf("\\%c", c);
-        else if (c < 0x20) printf("\\u%04x", c);
-        else putchar(c);
-    }
-    putchar('"');
 }
 
 /* Active pixels of a frame. */
@@ -164,7 +153,7 @@ int cmd_render(int argc, char **argv) {
     if (rc == CLI_OK) {
         if (json) {
             printf("{\"scene\": ");
-            json_string(s.name);
+            cli_json_string(stdout, s.name);
             printf(", \"width\": %d, \"height\": %d, \"triangles\": %zu, "
                    "\"active_pixels\": %zu, \"far\": %.9g, \"frame_hash\": \"%016llx\", ",
                    width, height, s.ntris, active_pixels(&f), rast_ctx_far(ctx),

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/json.h"
 #include "scenes/nff.h"
 
 /* Print the usage line to f. */
@@ -13,18 +14,6 @@ static void usage(FILE *f) {
     fprintf(f, "usage: deltasim scene SCENE [scene options] [--json] [--nff-out F]\n"
                "  SCENE: teapot, tree or an .nff file\n"
                "  scene options: %s\n", cli_scene_usage);
-}
-
-/* Write a JSON string (the scene name) with the escapes it may need. */
-static void json_string(FILE *f, const char *s) {
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
 }
 
 /* Print a float triple as a JSON array. */
@@ -46,7 +35,7 @@ static void print_json(const scene *s, int deal) {
     scene_bounds(s, lo, hi);
     const scene_view *v = &s->view;
     printf("{\"scene\": ");
-    json_string(stdout, s->name);
+    cli_json_string(stdout, s->name);
     printf(", \"triangles\": %zu, \"object_triangles\": %zu, \"extra_triangles\": %zu",
            s->ntris, s->nobject_tris, s->ntris - s->nobject_tris);
     printf(", \"bytes\": %zu, \"triangle_bytes\": %d", s->ntris * SCENE_TRIANGLE_BYTES,
