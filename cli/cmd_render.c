@@ -7,10 +7,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli/cli.h"
 #include "cli/json.h"
+#include "cli/run_common.h"
 #include "render/image_io.h"
 #include "render/rast.h"
 
@@ -20,13 +20,6 @@ static void usage(FILE *f) {
                "                       [-o F.exr] [--png F.png] [--json]\n"
                "  SCENE: teapot, tree or an .nff file\n"
                "  scene options: %s\n", cli_scene_usage);
-}
-
-/* Host monotonic time in seconds (a host benchmark, not simulated time). */
-static double host_seconds(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 /* Print the counts as JSON members (after an opening brace). */
@@ -103,11 +96,7 @@ int cmd_render(int argc, char **argv) {
     scene s;
     char err[512];
     if (cli_scene_load(&o, &s)) return CLI_USAGE;
-    /* one side given: keep the view's aspect ratio */
-    if (width && !height)
-        height = (int)(((long long)width * s.view.height + s.view.width / 2) / s.view.width);
-    if (height && !width)
-        width = (int)(((long long)height * s.view.width + s.view.height / 2) / s.view.height);
+    cli_frame_size(&(cli_frame_opts){.width = width, .height = height}, &s, &width, &height);
     if (!width) {
         width = s.view.width;
         height = s.view.height;
@@ -134,14 +123,14 @@ int cmd_render(int argc, char **argv) {
         scene_free(&s);
         return CLI_INTERNAL;
     }
-    double t0 = host_seconds();
+    double t0 = cli_host_seconds();
     rast_frame_clear(&f, &c);
     rast_target t = {.frame = &f};
     if (rast_draw(ctx, NULL, s.ntris, &t, &c)) {
         cli_error("render: drawing failed");
         rc = CLI_INTERNAL;
     }
-    double secs = host_seconds() - t0;
+    double secs = cli_host_seconds() - t0;
     if (rc == CLI_OK && exr_out && img_write_exr(exr_out, &f, s.background, err, sizeof err)) {
         cli_error("%s", err);
         rc = CLI_INTERNAL;

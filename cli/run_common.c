@@ -1,4 +1,4 @@
-/* run_common.c: options and helpers shared by `run` and `sweep`. */
+/* run_common.c: options and helpers shared by `run`, `sweep` and `render`. */
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,6 +1,7 @@
-/* run_common.h: what `deltasim run` and `deltasim sweep` share: the
- * options of a simulated frame besides the scene's (machine file, image
- * size, scheme parameters), their parsing, and one frame run. */
+/* run_common.h: what `deltasim run` and `deltasim sweep` share (and
+ * `render` the image size and host clock of): the options of a simulated
+ * frame besides the scene's (machine file, image size, scheme parameters),
+ * their parsing, and the host measurements. */
 #ifndef CLI_RUN_COMMON_H
 #define CLI_RUN_COMMON_H
 
