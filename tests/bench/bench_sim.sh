@@ -15,27 +15,21 @@ DS=${DS:-./deltasim}
 rounds=${BENCH_ROUNDS:-3}
 case $rounds in '' | *[!0-9]* | 0) echo "bench-sim: BENCH_ROUNDS must be 1 or more" >&2; exit 2 ;; esac
 
-# wall CMD...: host seconds of one run of CMD (stdout discarded).
-wall() {
-    local t0 t1
-    t0=$(date +%s.%N)
-    "$@" >/dev/null || { echo "bench-sim: '$*' failed" >&2; exit 1; }
-    t1=$(date +%s.%N)
-    awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'
-}
-
-# best OLD NEW: the smaller of two times (OLD empty: NEW).
-best() {
-    awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", (a != "" && a + 0 < b + 0) ? a : b }'
-}
+. "$(dirname "$0")/timing.sh"
 
 run_json=$("$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
 render_s= run_s= render_h= run_h=
 for ((r = 0; r < rounds; r++)); do
-    render_s=$(best "$render_s" "$(wall "$DS" render tree --json)") || exit 1
-    run_s=$(best "$run_s" "$(wall "$DS" run tree --procs 512 --scheme dpfsl --json)") || exit 1
-    render_h=$(best "$render_h" "$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 wall "$DS" render tree --json)") || exit 1
-    run_h=$(best "$run_h" "$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 wall "$DS" run tree --procs 512 --scheme dpfsl --json)") || exit 1
+    t=$(bench_wall render "$DS" render tree --json) || exit 1
+    render_s=$(bench_best "$render_s" "$t")
+    t=$(bench_wall run "$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
+    run_s=$(bench_best "$run_s" "$t")
+    t=$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 bench_wall "huge-page render" \
+        "$DS" render tree --json) || exit 1
+    render_h=$(bench_best "$render_h" "$t")
+    t=$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 bench_wall "huge-page run" \
+        "$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
+    run_h=$(bench_best "$run_h" "$t")
 done
 rss=$(printf '%s\n' "$run_json" | grep -o '"host_peak_rss_mb": [0-9.e+]*' | sed 's/.*: //')
 events=$(printf '%s\n' "$run_json" | grep -o '"events": [0-9]*' | sed 's/.*: //')

@@ -10,6 +10,7 @@ set -u
 DS=${DS:-./deltasim}
 rounds=${1:-9}
 case $rounds in '' | *[!0-9]*) echo "usage: host_times.sh [ROUNDS]" >&2; exit 2 ;; esac
+. "$(dirname "$0")/timing.sh"
 
 names=("scene tree" "render tree" "run tree 512 dpfsl" "run tree 8 dpfsl"
        "run tree 512 dpfl" "hugetlb scene tree" "hugetlb render tree"
@@ -32,11 +33,8 @@ cmd() {
 
 for ((r = 0; r < rounds; r++)); do
     for i in "${!names[@]}"; do
-        t0=$(date +%s.%N)
-        cmd "$i" || { echo "host_times: '${names[$i]}' failed" >&2; exit 1; }
-        t1=$(date +%s.%N)
-        best[$i]=$(awk -v a="$t0" -v b="$t1" -v m="${best[$i]:-}" \
-            'BEGIN { d = b - a; if (m != "" && m + 0 < d) d = m; printf "%.3f", d }')
+        t=$(bench_wall "${names[$i]}" cmd "$i") || exit 1
+        best[$i]=$(bench_best "${best[$i]:-}" "$t")
     done
 done
 for i in "${!names[@]}"; do
