@@ -155,7 +155,7 @@ static void bswap_node(comp_node *cn) {
         comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix))
         comp_fail(cn, "out of host memory");
 
-    comp_render_full(cn, &whole, -1, &list);
+    comp_render_full(cn, &whole, &list);
 
     rect cur = {0, 0, W, H};
     for (int k = 0; (1 << k) < sh->procs; k++) {

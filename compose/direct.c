@@ -29,7 +29,7 @@ static void direct_node(comp_node *cn) {
     if (!bufs || comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix))
         comp_fail(cn, "out of host memory for the buffers");
 
-    comp_render_full(cn, &sh->final, -1, bufs);
+    comp_render_full(cn, &sh->final, bufs);
     uint64_t packed = 0;
     for (int i = 0; i < P; i++)
         if (i != cn->rank) packed += bufs[i].n;

@@ -64,7 +64,7 @@ void comp_dpf_node(comp_node *cn) {
     if (!b1 || !b2) comp_fail(cn, "out of host memory for the buffers");
 
     /* render the whole frame, then scan and pack it by first-phase partner */
-    comp_render_full(cn, &sh->phase1, -1, b1);
+    comp_render_full(cn, &sh->phase1, b1);
     uint64_t packed = records(b1, C, cn->col);
     cn->cnt.r.pix_scanned += full;
     cn->cnt.pix_packed += packed;

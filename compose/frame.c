@@ -34,7 +34,7 @@ void comp_scratch_return(comp_node *cn) {
 
 /* Render, then scan by map; see scheme.h. No yield in between: the host
  * frame is the shared scratch. */
-void comp_render_full(comp_node *cn, const rast_regions *map, int skip, rast_pixbuf *bufs) {
+void comp_render_full(comp_node *cn, const rast_regions *map, rast_pixbuf *bufs) {
     comp_shared *sh = cn->sh;
     nx_set_state(cn->nx, COMP_STATE_RENDER);
     rast_frame *f = comp_scratch_take(cn);
@@ -44,7 +44,7 @@ void comp_render_full(comp_node *cn, const rast_regions *map, int skip, rast_pix
     if (rast_draw(sh->ctx, cn->tris, cn->ntris, &t, &cn->cnt.r))
         comp_fail(cn, "rasterization failed");
     comp_charge(cn);
-    if (comp_scan(f, map, skip, bufs, true)) comp_fail(cn, "out of host memory scanning");
+    if (comp_scan(f, map, -1, bufs, true)) comp_fail(cn, "out of host memory scanning");
     comp_scratch_return(cn);
 }
 

@@ -127,10 +127,10 @@ void comp_scratch_return(comp_node *cn);
 /* The render of the full-frame schemes (DPF, direct send, binary swap):
  * all of cn's triangles into the scratch frame, cleared first (the clear
  * and the drawing counted and charged, in the Render state), then the
- * frame scanned into bufs[owner] by map (owner `skip` left out, -1: none)
- * and the scratch handed back clear. The scan is not counted: the scheme
- * counts pix_scanned and pix_packed as its own pass does. */
-void comp_render_full(comp_node *cn, const rast_regions *map, int skip, rast_pixbuf *bufs);
+ * frame scanned into bufs[owner] by map and the scratch handed back clear.
+ * The scan is not counted: the scheme counts pix_scanned and pix_packed as
+ * its own pass does. */
+void comp_render_full(comp_node *cn, const rast_regions *map, rast_pixbuf *bufs);
 /* Stop the run (out of host memory, a broken invariant): sim_abort. */
 void comp_fail(comp_node *cn, const char *what) __attribute__((noreturn));
 
