@@ -33,6 +33,7 @@ typedef struct dpfs {
     size_t cap;             /* records per buffer                       */
     uint64_t cap_mem;       /* node memory of one buffer                */
     int a_last, b_last;     /* last messages counted                    */
+    size_t fill_max;        /* records in the fullest buffer, or more   */
 } dpfs;
 
 /* Route index of a final owner, for node cn (see dpfs.route). */
@@ -123,6 +124,29 @@ static void take_one(dpfs *d) {
     comp_recv_done(d->cn, px, n);
 }
 
+/* Records in the fullest buffer. */
+static size_t fullest(const dpfs *d) {
+    size_t m = 0;
+    for (int b = 0; b < d->C + d->R; b++)
+        if (d->bufs[b].n > m) m = d->bufs[b].n;
+    return m;
+}
+
+/* Promise the machine the quiet that rendering triangles i.. gives: this
+ * node's next send is a buffer that fills (at least cap - fill_max
+ * appended pixels and the triangle that appends them), or the first
+ * flush after the last triangle (each triangle left costs at least its
+ * fetch, the poll and the iprobe), whichever could come first. Only the
+ * machine's answer to polls depends on it, never a simulated time. */
+static void promise_quiet(const dpfs *d, size_t i) {
+    const machine_config *mc = d->cn->sh->mc;
+    uint64_t per_tri = mc->cost.triangle_fetch + mc->cost.poll + mc->nx.probe;
+    uint64_t to_flush = (uint64_t)(d->cn->ntris - i) * per_tri;
+    uint64_t to_fill = (uint64_t)(d->cap - d->fill_max) * mc->cost.pixel_append +
+                       mc->cost.triangle_fetch;
+    nx_quiet_for(d->cn->nx, to_flush < to_fill ? to_flush : to_fill);
+}
+
 /* Flush buffer b as the last message of its phase. */
 static void flush_last(dpfs *d, int b) {
     ship_full(d, b);
@@ -151,6 +175,7 @@ void comp_dpfs_node(comp_node *cn) {
     bool alone = sh->procs == 1;   /* nothing can ever arrive: no polls */
     for (size_t i = 0; i < cn->ntris; i++) {
         nx_set_state(cn->nx, COMP_STATE_RENDER);
+        if (!alone) promise_quiet(&d, i);
         uint64_t before = cn->cnt.r.pix_appended;
         /* the next triangle's data, fetched while this one and the other
          * nodes' turns run: a node's triangles are strided through the
@@ -162,12 +187,18 @@ void comp_dpfs_node(comp_node *cn) {
         comp_charge(cn);
         if (alone) continue;
         nx_set_state(cn->nx, COMP_STATE_COMPOSE);
-        if (cn->cnt.r.pix_appended != before)
+        if (cn->cnt.r.pix_appended != before) {
             for (int b = 0; b < d.C + d.R; b++)
                 if (d.bufs[b].n >= d.cap) ship_full(&d, b);
+            d.fill_max = fullest(&d);
+        }
         cn->cnt.polls++;
         comp_charge(cn);
-        while (nx_iprobe(cn->nx, NX_ANY)) take_one(&d);
+        if (nx_iprobe(cn->nx, NX_ANY)) {
+            do take_one(&d);
+            while (nx_iprobe(cn->nx, NX_ANY));
+            d.fill_max = fullest(&d);
+        }
     }
 
     nx_set_state(cn->nx, COMP_STATE_COMPOSE);

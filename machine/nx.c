@@ -9,6 +9,7 @@
  * signal the node's condition.
  */
 #include "machine/nx.h"
+#include "machine/quiet.h"
 
 #include <inttypes.h>
 #include <limits.h>
@@ -98,6 +99,9 @@ struct machine {
     const char *labels[MAX_STATES];
     int nlabels;
     nx_msg *live;
+    quiet_tree quiet;           /* the nodes' quiet promises              */
+    sim_time send_floor_ps;     /* least time from a send call to its
+                                   message's arrival: the send software   */
     nx_observer obs;            /* machine_set_observer, or NULL          */
     void *obs_ud;
     uint64_t obs_seq;
@@ -121,11 +125,15 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
     m->nodes = m->net ? aligned_alloc(_Alignof(nx_node), (size_t)m->n * sizeof *m->nodes)
                       : NULL;
     if (m->nodes) memset(m->nodes, 0, (size_t)m->n * sizeof *m->nodes);
-    if (!m->nodes) {
+    if (!m->nodes || quiet_init(&m->quiet, m->n)) {
+        free(m->nodes);
         net_destroy(m->net);
         free(m);
         return NULL;
     }
+    machine_mcycles floor = cfg->nx.send_overhead < cfg->nx.gsync_stage
+                                ? cfg->nx.send_overhead : cfg->nx.gsync_stage;
+    m->send_floor_ps = machine_mcycles_to_ps(cfg, floor);
     for (int i = 0; i < m->n; i++) {
         nx_node *n = &m->nodes[i];
         n->m = m;
@@ -162,6 +170,7 @@ void machine_destroy(machine *m) {
         free(n->take_buf);
     }
     free(m->nodes);
+    quiet_free(&m->quiet);
     net_destroy(m->net);
     free(m);
 }
@@ -181,6 +190,7 @@ static void node_body(sim_proc *p, void *arg) {
     n->state = -1;
     n->st.finish = sim_clock(n->proc);
     n->st.finished = true;
+    quiet_set(&n->m->quiet, n->rank, SIM_NEVER);   /* sends nothing more */
 }
 
 /* Spawn one node's process (nx.h); a second spawn on a node is ignored. */
@@ -460,6 +470,8 @@ static void on_delivered(net_transfer *t, sim_time at) {
     machine *m = msg->m;
     nx_node *n = &m->nodes[t->dst];
     m->nodes[t->src].st.contention_ps += at - t->start - t->ideal_ps;
+    /* a promise holds only until a message reaches the node */
+    if (quiet_of(&m->quiet, t->dst)) quiet_set(&m->quiet, t->dst, 0);
     if (m->obs) observe(m, NX_EV_ARRIVE, msg, at);
     nx_req *prev = NULL;
     for (nx_req *r = n->posted_head; r; prev = r, r = r->next) {
@@ -501,6 +513,10 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
     if (host_bytes && !buf)
         sim_abort(n->proc, "%s: node %d: %zu payload bytes at NULL", call,
                   n->rank, host_bytes);
+    if (sim_clock(n->proc) < quiet_of(&m->quiet, n->rank))
+        sim_abort(n->proc, "%s: node %d sends at %lld ps, inside the quiet period "
+                  "it promised (to %lld ps)", call, n->rank,
+                  (long long)sim_clock(n->proc), (long long)quiet_of(&m->quiet, n->rank));
     if (sys)
         nx_cpu(n, m->cfg.nx.gsync_stage);
     else
@@ -775,7 +791,15 @@ int nx_iprobe(nx_node *n, long type) {
     check_recv_type(n, type, "iprobe");
     sim_time cost = mc_ps(n->m, n->m->cfg.nx.probe);
     n->st.probes++;
-    catch_up(n);
+    /* No message anywhere, and none can be sent before the earliest
+     * promise: none can arrive before it plus the send software, and a
+     * probe before then finds nothing, from here, without a turn. */
+    machine *m = n->m;
+    if (sim_clock(n->proc) > sim_now(m->eng)) {
+        sim_time q = quiet_min(&m->quiet);
+        sim_time safe = q > SIM_NEVER - m->send_floor_ps ? SIM_NEVER : q + m->send_floor_ps;
+        if (!(m->live == NULL && sim_run_ahead(n->proc, safe))) sim_sync(n->proc);
+    }
     nx_msg *msg = find_unexpected(n, type, -1, false, false);
     n->st.nx_cpu_ps += cost;
     if (msg) {
@@ -797,6 +821,14 @@ int nx_iprobe(nx_node *n, long type) {
     /* no yield: the node has just caught up, and its next call will */
     sim_poll_charge(n->proc, cost, n->probe_why);
     return 0;
+}
+
+/* Promise no send for the next `mcycles` of the node's own compute (nx.h). */
+void nx_quiet_for(nx_node *n, uint64_t mcycles) {
+    machine *m = n->m;
+    if (!m->ps_per_mc || mcycles > (uint64_t)(SIM_NEVER / 2) / m->ps_per_mc) return;
+    sim_time until = sim_clock(n->proc) + (sim_time)(mcycles * m->ps_per_mc);
+    if (until > quiet_of(&m->quiet, n->rank)) quiet_set(&m->quiet, n->rank, until);
 }
 
 /* Simulated bytes of the last message received or probed. */

@@ -172,6 +172,16 @@ void nx_msgwait(nx_node *n, long id);
  * calls describe it) or 0 (probe_cycles each). */
 int nx_iprobe(nx_node *n, long type);
 
+/* Promise that the node starts no send during the next `mcycles`
+ * (thousandths of a cycle) of its local clock, unless a message reaches
+ * it first: then iprobe can answer from what the machine knows, without a
+ * turn of the event loop, while no message exists anywhere (the answer and
+ * every simulated time are the same; see docs/machine.md). A send inside
+ * the period aborts the run. A promise never shortens an earlier one;
+ * without an exact picosecond count per thousandth of a cycle none is
+ * kept. */
+void nx_quiet_for(nx_node *n, uint64_t mcycles);
+
 /* The last message received (or found by iprobe). */
 uint64_t nx_infocount(const nx_node *n);       /* simulated bytes */
 size_t nx_infohostbytes(const nx_node *n);     /* host payload bytes */

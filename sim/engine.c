@@ -105,6 +105,8 @@ void sim_set_hooks(sim_engine *eng, const sim_hooks *hooks)
         eng->hooks = *hooks;
     else
         memset(&eng->hooks, 0, sizeof eng->hooks);
+    const sim_hooks *h = &eng->hooks;
+    eng->hooked = h->state || h->instant || h->block || h->unblock;
 }
 
 /* The engine's clock: the time of the event being executed. */
@@ -129,7 +131,7 @@ sim_event_id sim_schedule(sim_engine *eng, sim_time at, sim_event_fn fn,
                   (long long)at, (long long)eng->now);
     if (!fn)
         sim_fatal("event scheduled with no function");
-    return sim_queue_push(&eng->q, at, fn, arg, data);
+    return sim_queue_push_ranked(&eng->q, at, sim_rank_event(eng, at), fn, arg, data);
 }
 
 /* Cancel a pending event; false if it already ran or was cancelled. */

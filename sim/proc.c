@@ -165,7 +165,7 @@ sim_proc *sim_spawn(sim_engine *eng, const char *name, sim_proc_fn body,
     }
     p->index = eng->nprocs;
     eng->procs[eng->nprocs++] = p;
-    sim_queue_push(&eng->q, start, sim_ev_start, p, 0);
+    sim_push_resume(eng, p, start, sim_ev_start);
     return p;
 }
 
@@ -211,12 +211,20 @@ void sim_sync(sim_proc *p)
         /* nothing but fruitless polls since the last one: still polling */
         p->poll_pending = false;
         p->state = SIM_P_POLLING;
-        sim_queue_push(&p->eng->q, p->clock, sim_ev_poll, p, 0);
+        sim_push_resume(p->eng, p, p->clock, sim_ev_poll);
     } else {
         p->state = SIM_P_SLEEPING;
-        sim_queue_push(&p->eng->q, p->clock, sim_ev_wake, p, 0);
+        sim_push_resume(p->eng, p, p->clock, sim_ev_wake);
     }
     yield(p);
+}
+
+/* Carry on without a turn when nothing before safe_until can reach the
+ * process (sim.h). */
+bool sim_run_ahead(sim_proc *p, sim_time safe_until)
+{
+    must_be_current(p, "sim_run_ahead");
+    return p->clock < safe_until && !p->poll_pending && !p->eng->hooked;
 }
 
 /* Sleep until t (no-op if t <= local clock). */
@@ -236,7 +244,7 @@ void sim_poll_yield(sim_proc *p, sim_time dt, const char *why)
     sim_charge(p, dt);
     copy_why(p, why);
     p->state = SIM_P_POLLING;
-    sim_queue_push(&p->eng->q, p->clock, sim_ev_poll, p, 0);
+    sim_push_resume(p->eng, p, p->clock, sim_ev_poll);
     yield(p);
 }
 
@@ -366,7 +374,7 @@ bool sim_wait(sim_proc *p, sim_cond *c, sim_time deadline, const char *why)
     cond_append(c, p);
     p->timeout = deadline == SIM_NEVER
                      ? 0
-                     : sim_queue_push(&eng->q, deadline, ev_timeout, p, 0);
+                     : sim_push_resume(eng, p, deadline, ev_timeout);
     if (__builtin_expect(eng->hooks.block != NULL, 0))
         eng->hooks.block(eng->hooks.ud, p, p->clock, p->why);
     yield(p);
@@ -386,7 +394,7 @@ static void wake_waiter(sim_engine *eng, sim_cond *c, sim_proc *p)
         p->timeout = 0;
     }
     p->state = SIM_P_WAKING;
-    sim_queue_push(&eng->q, eng->now, sim_ev_wake, p, 0);
+    sim_push_resume(eng, p, eng->now, sim_ev_wake);
 }
 
 /* Wake every waiter, first come first woken. */

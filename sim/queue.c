@@ -7,7 +7,7 @@
 
 #define D SIM_QUEUE_ARITY
 
-/* (time, seq) order: the engine's only tie rule. */
+/* (time, rank) order. */
 static inline bool key_less(const sim_qkey *a, const sim_qkey *b)
 {
     /* Short-circuit form: measured faster than a branch-free one
@@ -115,11 +115,18 @@ static inline void slot_release(sim_queue *q, uint32_t s)
     q->free_head = s;
 }
 
+/* Insert an event ranked by insertion sequence (queue.h). */
+sim_event_id sim_queue_push(sim_queue *q, sim_time t, sim_event_fn fn,
+                            void *arg, uint64_t data)
+{
+    return sim_queue_push_ranked(q, t, q->seq++, fn, arg, data);
+}
+
 /* Insert an event and return its id: slot + 1 in the low half, the slot's
  * generation in the high half, so a stale id never matches a reused slot
  * (until the 32-bit generation wraps). */
-sim_event_id sim_queue_push(sim_queue *q, sim_time t, sim_event_fn fn,
-                            void *arg, uint64_t data)
+sim_event_id sim_queue_push_ranked(sim_queue *q, sim_time t, uint64_t rank,
+                                   sim_event_fn fn, void *arg, uint64_t data)
 {
     uint32_t s = slot_alloc(q);
     sim_qslot *sl = &q->slots[s];
@@ -134,7 +141,7 @@ sim_event_id sim_queue_push(sim_queue *q, sim_time t, sim_event_fn fn,
         q->cap = q->cap ? q->cap * 2 : 256;
         q->heap = xrealloc(q->heap, (size_t)q->cap * sizeof *q->heap);
     }
-    sim_qkey k = { .t = t, .seq = q->seq++, .slot = s, .pad_ = 0 };
+    sim_qkey k = { .t = t, .seq = rank, .slot = s, .pad_ = 0 };
     sift_up(q->heap, q->n++, k);
     return ((uint64_t)sl->gen << 32) | ((uint64_t)s + 1);
 }

@@ -1,7 +1,9 @@
 /* queue.h: the pending-event set, a d-ary min-heap with lazy cancellation.
  *
- * Order: (time, insertion sequence), so events at equal times run in the
- * order they were scheduled. The heap holds small keys (time, seq, slot);
+ * Order: (time, rank). The rank is the caller's tie word (the engine's
+ * tie rule, engine.c); sim_queue_push ranks by insertion sequence, so
+ * events at equal times run in the order they were scheduled. The heap
+ * holds small keys (time, rank, slot);
  * the payload (fn, arg, data) lives in a slot table, which is also what
  * cancellation marks: a cancelled event stays in the heap until it reaches
  * the top (or until dead entries outnumber live ones, when the heap is
@@ -26,7 +28,7 @@
 
 typedef struct sim_qkey {
     sim_time t;
-    uint64_t seq;
+    uint64_t seq;        /* the rank: tie order at equal times */
     uint32_t slot;
     uint32_t pad_;
 } sim_qkey;
@@ -57,6 +59,14 @@ void sim_queue_free(sim_queue *q);
  * memory runs out. */
 sim_event_id sim_queue_push(sim_queue *q, sim_time t, sim_event_fn fn,
                             void *arg, uint64_t data);
+
+/* Insert an event with an explicit rank (lower runs first at equal
+ * times); as sim_queue_push otherwise. */
+sim_event_id sim_queue_push_ranked(sim_queue *q, sim_time t, uint64_t rank,
+                                   sim_event_fn fn, void *arg, uint64_t data);
+
+/* The next insertion sequence number, consumed (for ranks built on it). */
+static inline uint64_t sim_queue_next_seq(sim_queue *q) { return q->seq++; }
 
 /* Cancel a pending event: false if it already ran, was cancelled, or the
  * id is not one of this queue's. */

@@ -1,7 +1,10 @@
 /* sim.h: a deterministic discrete-event engine with simulated processes.
  *
- * Time is an int64 count of picoseconds. Events run in (time, insertion
- * sequence) order, so a run is a pure function of what was scheduled.
+ * Time is an int64 count of picoseconds. Events run in time order; at
+ * equal times, events scheduled earlier first (in scheduling order), then
+ * process wakes scheduled earlier (in spawn order), then what was
+ * scheduled at that very time (in scheduling order). A run is a pure
+ * function of what was scheduled.
  * Simulated processes are coroutines: a process charges compute time to its
  * own clock without yielding (sim_charge) and yields only to interact
  * (sim_sync, sim_sleep_until, sim_wait). The engine knows nothing of meshes,
@@ -103,6 +106,18 @@ void sim_charge(sim_proc *p, sim_time dt);
 /* [proc] Yield until the engine reaches the local clock, so that what the
  * process does next happens at that simulated time. */
 void sim_sync(sim_proc *p);
+/* [proc] Instead of sim_sync, when the caller knows that nothing before
+ * `safe_until` can change what the process sees or does (a promise kept
+ * by the layer above: no message can reach it before then): if the local
+ * clock is before safe_until, the process carries on without a turn and
+ * true is returned; otherwise false, and the caller syncs. The answer is
+ * also false after nothing but fruitless polls since the last turn (a
+ * polling loop still yields, so livelock is caught as without it) and
+ * while hooks are installed (they see every process in time order). What
+ * the process does next is then done ahead of the engine's clock, at the
+ * same simulated times: it must not schedule events or touch other
+ * processes before its next sync. */
+bool sim_run_ahead(sim_proc *p, sim_time safe_until);
 /* [proc] Sleep until absolute time t (no-op if t <= local clock). */
 void sim_sleep_until(sim_proc *p, sim_time t);
 /* [proc] A sync after a poll that found nothing: no progress was made.

@@ -54,6 +54,7 @@ struct sim_engine {
     uint64_t executed;
     sim_config cfg;
     sim_hooks hooks;
+    bool hooked;            /* any hook installed: no run-ahead */
     sim_proc **procs;
     int nprocs, procs_cap;
     int finished;
@@ -70,6 +71,39 @@ struct sim_engine {
     sim_stack *pool;        /* stacks of finished processes, for reuse */
     int npool, pool_cap;
 };
+
+/* The tie rule: at equal times, first the events scheduled at an earlier
+ * time, in the order scheduled; then the process resumptions scheduled at
+ * an earlier time, in spawn order; then what was scheduled at that very
+ * time, in the order scheduled. Resumptions are ranked by process, not by
+ * when they were scheduled, so that a process that carries on ahead of
+ * the clock (sim_run_ahead) and schedules its next wake earlier than it
+ * would have changes nothing in the order. Ranks: the band in the top two
+ * bits, then a sequence number or the process index. */
+#define SIM_RANK_EARLIER 0ull
+#define SIM_RANK_RESUME  (1ull << 62)
+#define SIM_RANK_SAME    (2ull << 62)
+
+/* Rank of an event at time t scheduled with sim_schedule now. */
+static inline uint64_t sim_rank_event(sim_engine *eng, sim_time t)
+{
+    uint64_t seq = sim_queue_next_seq(&eng->q);
+    return t > eng->now ? SIM_RANK_EARLIER | seq : SIM_RANK_SAME | seq;
+}
+
+/* Rank of process p's resumption at time t, scheduled now. */
+static inline uint64_t sim_rank_resume(sim_engine *eng, const sim_proc *p, sim_time t)
+{
+    return t > eng->now ? SIM_RANK_RESUME | (uint64_t)p->index
+                        : SIM_RANK_SAME | sim_queue_next_seq(&eng->q);
+}
+
+/* Schedule process p's resumption fn at t. */
+static inline sim_event_id sim_push_resume(sim_engine *eng, sim_proc *p, sim_time t,
+                                           sim_event_fn fn)
+{
+    return sim_queue_push_ranked(&eng->q, t, sim_rank_resume(eng, p, t), fn, p, 0);
+}
 
 /* What a process waits or polls for, for reports. */
 static inline const char *sim_proc_why(const sim_proc *p)

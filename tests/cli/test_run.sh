@@ -127,3 +127,28 @@ expect_status sweep_bad_list 2 "$DS" sweep teapot --schemes dpfl, --procs 8
 expect_match sweep_bad_list_says_why "$TMP/err" "--schemes 'dpfl,': an empty item"
 expect_status sweep_empty_procs 2 "$DS" sweep teapot --schemes dpfl --procs 8,,16
 expect_match sweep_empty_procs_says_why "$TMP/err" "--procs '8,,16': an empty item"
+
+# Polls answered ahead of the clock (the DPFS family promises the quiet of
+# its rendering) give the same run as every poll taking its turn, which
+# is what a run with hooks does (--trace): every simulated number and the
+# image are the same, with fewer events. Compared whole, less the host's
+# own numbers and the event count.
+strip_host() {
+    sed -e 's/"events": [0-9]*, //; s/, "wall_s": [0-9.e+-]*//; s/, "host_peak_rss_mb": [0-9.e+-]*//' "$1"
+}
+for c in "teapot 8 dpfs 64" "teapot 8 dpfsl 8" "tree 4 dpfsl 64" "tree 8 dpfsl 512"; do
+    set -- $c
+    name=ahead_$1_$3_$4
+    expect_status "${name}_plain" 0 "$DS" run "$1" --size "$2" --procs "$4" --scheme "$3" --json
+    cp "$TMP/out" "$TMP/$name-plain.json"
+    expect_status "${name}_turns" 0 "$DS" run "$1" --size "$2" --procs "$4" --scheme "$3" --json \
+        --trace "$TMP/$name-trace.json" --trace-max 1000
+    cp "$TMP/out" "$TMP/$name-turns.json"
+    expect_eq "${name}_same" "$(strip_host "$TMP/$name-plain.json")" \
+        "$(strip_host "$TMP/$name-turns.json")"
+    if lt "$(json_num "$TMP/$name-plain.json" events)" "$(json_num "$TMP/$name-turns.json" events)"; then
+        pass "${name}_fewer_events"
+    else
+        fail "${name}_fewer_events" "no poll was answered ahead"
+    fi
+done

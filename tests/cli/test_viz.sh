@@ -24,7 +24,10 @@ fi
 
 SMALL=(teapot --size 8 --width 64)
 
-# The observers change nothing: same times, events, messages and image.
+# The observers change nothing simulated: same times, messages and image.
+# A run with hooks takes every node turn (a poll answered ahead of the
+# clock would reach the hooks out of time order), so only the count of
+# events may grow.
 for scheme in dpfl dpfsl; do
     expect_status "viz_plain_$scheme" 0 "$DS" run "${SMALL[@]}" --procs 8 --mesh 2x4 \
         --scheme $scheme --json
@@ -34,10 +37,16 @@ for scheme in dpfl dpfsl; do
         --links "$TMP/$scheme-links.png" --links-csv "$TMP/$scheme-links.csv" \
         --mosaic "$TMP/$scheme-mosaic.png"
     cp "$TMP/out" "$TMP/obs-$scheme.json"
-    for k in frame_ps render_ps compose_ps idle_ps events messages bytes; do
+    for k in frame_ps render_ps compose_ps idle_ps messages bytes polls; do
         expect_eq "viz_same_${scheme}_$k" "$(json_num "$TMP/obs-$scheme.json" $k)" \
             "$(json_num "$TMP/plain-$scheme.json" $k)"
     done
+    if [ "$(json_num "$TMP/plain-$scheme.json" events)" -le \
+         "$(json_num "$TMP/obs-$scheme.json" events)" ]; then
+        pass "viz_events_${scheme}"
+    else
+        fail "viz_events_${scheme}" "an observed run executed fewer events"
+    fi
     expect_eq "viz_same_${scheme}_image" "$(json_str "$TMP/obs-$scheme.json" frame_hash)" \
         "$(json_str "$TMP/plain-$scheme.json" frame_hash)"
 

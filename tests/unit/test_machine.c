@@ -402,3 +402,129 @@ Test(machine_nx, all_to_all_in_order_and_bytes_add_up) {
     cr_assert_eq(net_stats(machine_net(r.m))->transfers, 32 * 32 * 3);
     done(&r);
 }
+
+/* ---- quiet promises ------------------------------------------------- */
+
+#include "machine/quiet.h"
+
+/* The tree's minimum is the brute-force minimum after every update. */
+Test(machine_quiet, tree_minimum_follows_every_update) {
+    enum { N = 37 };
+    quiet_tree q;
+    cr_assert_eq(quiet_init(&q, N), 0);
+    sim_time v[N] = {0};
+    cr_assert_eq(quiet_min(&q), 0);
+    uint64_t r = 12345;
+    for (int step = 0; step < 5000; step++) {
+        r = r * 6364136223846793005ull + 1442695040888963407ull;
+        int i = (int)((r >> 33) % N);
+        sim_time t = (sim_time)((r >> 13) % 1000);
+        if (step % 97 == 0) t = SIM_NEVER;
+        quiet_set(&q, i, t);
+        v[i] = t;
+        sim_time m = SIM_NEVER;
+        for (int k = 0; k < N; k++)
+            if (v[k] < m) m = v[k];
+        cr_assert_eq(quiet_min(&q), m, "step %d", step);
+        cr_assert_eq(quiet_of(&q, i), t);
+    }
+    quiet_free(&q);
+}
+
+/* Nodes 1..3 do units of work and poll after each, promising the quiet
+ * their next unit gives; node 0 promises quiet until its one send to node
+ * 2. What every poll sees, and when, is the same whether the machine
+ * answers polls ahead of the clock (no hooks) or every poll takes a turn
+ * (a hook installed): only the number of events differs. */
+typedef struct poll_log {
+    sim_time at[4][64];
+    int found[4][64];
+    int n[4];
+} poll_log;
+
+static void promise_prog(nx_node *me, void *arg) {
+    poll_log *log = arg;
+    int r = nx_mynode(me);
+    if (r == 0) {
+        nx_quiet_for(me, 900 * 1000);
+        nx_compute(me, 900);
+        nx_csend(me, 5, "x", 1, 2);
+        return;
+    }
+    for (int u = 0; u < 40; u++) {
+        nx_quiet_for(me, (uint64_t)(2000 + 10 * u) * 1000);
+        nx_compute(me, (uint64_t)(37 + 11 * r + u % 7));
+        int k = log->n[r]++;
+        log->at[r][k] = nx_clock(me);
+        log->found[r][k] = nx_iprobe(me, NX_ANY);
+        char byte;
+        if (log->found[r][k]) nx_crecv(me, 5, &byte, 1);
+    }
+}
+
+static void quiet_state(void *ud, const sim_proc *p, sim_time t, const char *label) {
+    (void)ud, (void)p, (void)t, (void)label;
+}
+
+static uint64_t run_promises(poll_log *log, bool hooked) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 4);
+    if (hooked) {
+        sim_hooks h = {.state = quiet_state};
+        sim_set_hooks(r.eng, &h);
+    }
+    memset(log, 0, sizeof *log);
+    cr_assert_eq(machine_run(r.m, promise_prog, log), SIM_DONE, "%s", sim_report(r.eng));
+    uint64_t events = sim_events_executed(r.eng);
+    done(&r);
+    return events;
+}
+
+Test(machine_quiet, polls_answered_ahead_see_what_turns_see) {
+    static poll_log ahead, turns;
+    uint64_t e_ahead = run_promises(&ahead, false);
+    uint64_t e_turns = run_promises(&turns, true);
+    cr_assert_eq(memcmp(&ahead, &turns, sizeof ahead), 0);
+    int found = 0;
+    for (int k = 0; k < ahead.n[2]; k++) found += ahead.found[2][k];
+    cr_assert_eq(found, 1, "node 2 finds the message once");
+    cr_assert_lt(e_ahead, e_turns, "some polls were answered without a turn");
+}
+
+/* A send inside a promised quiet period is a program error. */
+static void breaks_promise(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) != 0) return;
+    nx_quiet_for(me, 1000 * 1000);
+    nx_compute(me, 10);
+    nx_csend(me, 1, NULL, 0, 1);
+}
+
+Test(machine_quiet, a_send_inside_the_promise_aborts) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    cr_assert_eq(machine_run(r.m, breaks_promise, NULL), SIM_ABORTED);
+    const char *rep = sim_report(r.eng);
+    cr_assert(strstr(rep, "inside the quiet period it promised"), "%s", rep);
+    done(&r);
+}
+
+/* A message that reaches a node ends its promise: it may answer at once. */
+static void answers_at_once(nx_node *me, void *arg) {
+    (void)arg;
+    if (nx_mynode(me) == 0) {
+        nx_csend(me, 1, NULL, 0, 1);
+        nx_crecv(me, 2, NULL, 0);
+    } else {
+        nx_quiet_for(me, 100000000ull * 1000);
+        nx_crecv(me, 1, NULL, 0);
+        nx_csend(me, 2, NULL, 0, 0);
+    }
+}
+
+Test(machine_quiet, a_message_received_ends_the_promise) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 2);
+    cr_assert_eq(machine_run(r.m, answers_at_once, NULL), SIM_DONE, "%s", sim_report(r.eng));
+    done(&r);
+}

@@ -355,8 +355,9 @@ static void set_flag(sim_engine *eng, void *arg, uint64_t data)
     sim_signal_all(eng, &race_cond);
 }
 
-/* Scheduled at 50, after the waiter went to sleep: so at t=100 the
- * waiter's wake-up comes first and set_flag right after it. */
+/* Runs at t=100 before the waiter's wake-up (events scheduled earlier come
+ * first) and schedules set_flag for that same instant: the tie rule runs
+ * it after the waiter's wake-up, between its check and its wait. */
 static void schedule_flag(sim_engine *eng, void *arg, uint64_t data)
 {
     (void)arg;
@@ -381,9 +382,122 @@ Test(sim_proc, check_then_wait_does_not_lose_same_instant_signal)
     sim_cond_init(&race_cond);
     sim_engine *eng = sim_create(NULL);
     sim_spawn(eng, "w", race_waiter, NULL, 0);
-    sim_schedule(eng, 50, schedule_flag, NULL, 0);
+    sim_schedule(eng, 100, schedule_flag, NULL, 0);
     cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
     cr_assert_str_eq(order, "woke ");
+    sim_destroy(eng);
+}
+
+/* ---- the tie rule for processes -------------------------------------- */
+
+/* Sleeps until t=100, after a first sleep whose length depends on its
+ * index: so the processes schedule their t=100 wakes in reverse order. */
+static void tie_sleeper(sim_proc *p, void *arg)
+{
+    (void)arg;
+    sim_sleep_until(p, 10 * (4 - sim_proc_index(p)));
+    sim_sleep_until(p, 100);
+    char s[8];
+    snprintf(s, sizeof s, "p%d", sim_proc_index(p));
+    note(s);
+}
+
+static void tie_event(sim_engine *eng, void *arg, uint64_t data)
+{
+    (void)eng;
+    (void)data;
+    note(arg);
+}
+
+static void tie_scheduler_now(sim_engine *eng, void *arg, uint64_t data);
+
+/* Scheduled at t=20 for t=100, and at t=100 for t=100. */
+static void tie_scheduler(sim_engine *eng, void *arg, uint64_t data)
+{
+    (void)arg;
+    (void)data;
+    sim_schedule(eng, 100, tie_event, "early", 0);
+    sim_schedule(eng, 100, tie_scheduler_now, NULL, 0);
+}
+
+static void tie_scheduler_now(sim_engine *eng, void *arg, uint64_t data)
+{
+    (void)arg;
+    (void)data;
+    sim_schedule(eng, 100, tie_event, "same", 0);
+}
+
+/* At one instant: events scheduled before it (in their order), then the
+ * processes' wakes scheduled before it in spawn order, whatever order they
+ * were scheduled in, then what that instant scheduled. */
+Test(sim_proc, equal_times_events_then_processes_by_index_then_same_instant)
+{
+    order[0] = 0;
+    sim_engine *eng = sim_create(NULL);
+    for (int i = 0; i < 4; i++)
+        sim_spawn(eng, "sleeper", tie_sleeper, NULL, 0);
+    sim_schedule(eng, 20, tie_scheduler, NULL, 0);
+    cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
+    cr_assert_str_eq(order, "early p0 p1 p2 p3 same ");
+    sim_destroy(eng);
+}
+
+/* ---- run-ahead -------------------------------------------------------- */
+
+static bool ahead_answers[4];
+
+static void ahead_proc(sim_proc *p, void *arg)
+{
+    (void)arg;
+    sim_charge(p, 50);
+    ahead_answers[0] = sim_run_ahead(p, 100);    /* 50 < 100: carries on */
+    cr_assert_eq(sim_now(sim_proc_engine(p)), 0);
+    sim_charge(p, 50);
+    ahead_answers[1] = sim_run_ahead(p, 100);    /* 100 is not before 100 */
+    sim_sync(p);
+    cr_assert_eq(sim_now(sim_proc_engine(p)), 100);
+    sim_poll_charge(p, 10, "nothing");
+    ahead_answers[2] = sim_run_ahead(p, 1000);   /* only a fruitless poll */
+    sim_charge(p, 10);
+    ahead_answers[3] = sim_run_ahead(p, 1000);   /* work since: carries on */
+}
+
+/* sim_run_ahead: before safe_until, after work, and without hooks only. */
+Test(sim_proc, run_ahead_only_before_the_safe_time_and_after_work)
+{
+    sim_engine *eng = sim_create(NULL);
+    sim_spawn(eng, "a", ahead_proc, NULL, 0);
+    cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
+    cr_assert(ahead_answers[0]);
+    cr_assert_not(ahead_answers[1]);
+    cr_assert_not(ahead_answers[2]);
+    cr_assert(ahead_answers[3]);
+    cr_assert_eq(sim_now(eng), 120);
+    sim_destroy(eng);
+}
+
+static void noop_state(void *ud, const sim_proc *p, sim_time t, const char *label)
+{
+    (void)ud, (void)p, (void)t, (void)label;
+}
+
+static void hooked_proc(sim_proc *p, void *arg)
+{
+    (void)arg;
+    sim_charge(p, 50);
+    ahead_answers[0] = sim_run_ahead(p, 100);
+}
+
+/* With a hook installed every process takes its turns. */
+Test(sim_proc, run_ahead_refused_while_hooked)
+{
+    sim_engine *eng = sim_create(NULL);
+    sim_hooks h = {.state = noop_state};
+    sim_set_hooks(eng, &h);
+    sim_spawn(eng, "a", hooked_proc, NULL, 0);
+    ahead_answers[0] = true;
+    cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
+    cr_assert_not(ahead_answers[0]);
     sim_destroy(eng);
 }
 

@@ -405,7 +405,7 @@ static uint64_t trace_hash(void)
 /* The constant was recorded once; every back end, compiler and -O level
  * must reproduce it. A change of engine semantics that moves it must
  * update it on purpose. */
-#define TRACE_HASH 0xd69403bc0ad2a9f7ull
+#define TRACE_HASH 0x045138a4cda0bad6ull
 
 Test(sim_stuck, identical_traces_across_runs_and_back_ends)
 {
