@@ -103,14 +103,7 @@ void comp_merge(comp_node *cn, rast_frame *f, const rast_pixel *px, size_t n) {
 rast_pixbuf *comp_bufs_new(size_t n) {
     rast_pixbuf *b = calloc(n ? n : 1, sizeof *b);
     if (!b) return NULL;
-    for (size_t i = 0; i < n; i++) {
-        b[i].px = malloc(COMP_BUF_START * sizeof *b[i].px);
-        if (!b[i].px) {
-            comp_bufs_free(b, i);
-            return NULL;
-        }
-        b[i].cap = COMP_BUF_START;
-    }
+    for (size_t i = 0; i < n; i++) rast_pixbuf_init(&b[i]);
     return b;
 }
 

@@ -146,11 +146,8 @@ void comp_send(comp_node *cn, long type, int dest, rast_pixel *px, size_t n,
 /* Send the records of b (then emptied) with comp_send. */
 void comp_send_buf(comp_node *cn, long type, int dest, rast_pixbuf *b,
                    uint64_t mem, size_t max_pending);
-/* n empty pixel buffers that start small (COMP_BUF_START records) and
- * double: a node keeps dozens of mostly tiny ones, and the rasterizer's own
- * first growth (256 records) would touch megabytes of fresh host memory
- * per 512-node frame. NULL out of memory. */
-#define COMP_BUF_START 8
+/* n empty pixel buffers (no storage until their first record, see
+ * rast_pixbuf_reserve). NULL out of memory. */
 rast_pixbuf *comp_bufs_new(size_t n);
 void comp_bufs_free(rast_pixbuf *b, size_t n);
 /* Wait for every send in flight and release its memory. */

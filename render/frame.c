@@ -103,7 +103,7 @@ void rast_pixbuf_free(rast_pixbuf *b) {
 /* Grow b so that extra more records fit (doubling); 0 or -1. */
 int rast_pixbuf_reserve(rast_pixbuf *b, size_t extra) {
     if (b->n + extra <= b->cap) return 0;
-    size_t cap = b->cap ? b->cap : 256;
+    size_t cap = b->cap ? b->cap : RAST_PIXBUF_FIRST;
     while (cap < b->n + extra) cap *= 2;
     rast_pixel *p = realloc(b->px, cap * sizeof *p);
     if (!p) return -1;

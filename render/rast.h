@@ -187,7 +187,11 @@ uint64_t rast_frame_hash(const rast_frame *f);
 /* Pixel buffers. */
 void rast_pixbuf_init(rast_pixbuf *b);
 void rast_pixbuf_free(rast_pixbuf *b);
-/* Make room for extra more records; 0 or -1 out of memory. */
+/* Make room for extra more records; 0 or -1 out of memory. An empty
+ * buffer takes no memory; its first growth is to RAST_PIXBUF_FIRST
+ * records (or what is asked), then the capacity doubles: a composition
+ * node keeps dozens of buffers, most of them tiny or never used. */
+#define RAST_PIXBUF_FIRST 8
 int rast_pixbuf_reserve(rast_pixbuf *b, size_t extra);
 
 /* Region maps (allocate; 0 or -1 for bad arguments or no memory).
