@@ -278,17 +278,14 @@ int cmd_calibrate(int argc, char **argv) {
     const char *machine_path = NULL, *fit_path = NULL;
     int jobs = 2, max_iter = 25;
     bool dry = false;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return CLI_OK; }
-        if (!strcmp(a, "--dry-run")) { dry = true; continue; }
-        if (i + 1 >= argc) { cli_error("%s: expected an option with a value", a); return CLI_USAGE; }
-        if (!strcmp(a, "--machine")) machine_path = argv[++i];
-        else if (!strcmp(a, "--fit")) fit_path = argv[++i];
-        else if (!strcmp(a, "--jobs")) { if (cli_parse_int(a, argv[++i], 1, 64, &jobs)) return CLI_USAGE; }
-        else if (!strcmp(a, "--max-iter")) { if (cli_parse_int(a, argv[++i], 0, 1000, &max_iter)) return CLI_USAGE; }
-        else { cli_error("calibrate: unknown option '%s'", a); usage(stderr); return CLI_USAGE; }
-    }
+    const cli_opt opts[] = {{"--machine", .text = &machine_path},
+                            {"--fit", .text = &fit_path},
+                            {"--jobs", .num = &jobs, .lo = 1, .hi = 64},
+                            {"--max-iter", .num = &max_iter, .lo = 0, .hi = 1000},
+                            {"--dry-run", .flag = &dry},
+                            {NULL}};
+    int parsed = cli_options("calibrate", argc, argv, opts, usage);
+    if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     static fit F;
     memset(&F, 0, sizeof F);
     F.jobs = jobs;

@@ -305,22 +305,13 @@ static void usage(FILE *f) {
 int cmd_figures(int argc, char **argv) {
     const char *outdir = "out", *table = NULL, *machine_path = NULL;
     int jobs = 2;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return CLI_OK; }
-        if (i + 1 >= argc) { cli_error("figures: %s needs a value", a); return CLI_USAGE; }
-        const char *v = argv[++i];
-        if (!strcmp(a, "--outdir")) outdir = v;
-        else if (!strcmp(a, "--table")) table = v;
-        else if (!strcmp(a, "--machine")) machine_path = v;
-        else if (!strcmp(a, "--jobs")) {
-            if (cli_parse_int(a, v, 1, 64, &jobs)) return CLI_USAGE;
-        } else {
-            cli_error("figures: unknown option '%s'", a);
-            usage(stderr);
-            return CLI_USAGE;
-        }
-    }
+    const cli_opt opts[] = {{"--outdir", .text = &outdir},
+                            {"--table", .text = &table},
+                            {"--machine", .text = &machine_path},
+                            {"--jobs", .num = &jobs, .lo = 1, .hi = 64},
+                            {NULL}};
+    int parsed = cli_options("figures", argc, argv, opts, usage);
+    if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     if (mkdir(outdir, 0777) && errno != EEXIST) {
         cli_error("%s: cannot create: %s", outdir, strerror(errno));
         return CLI_USAGE;

@@ -136,11 +136,7 @@ static int cmd_pingpong(int argc, char **argv) {
             if (parse_sizes(argv[++i], sizes, &nsizes)) return CLI_USAGE;
         } else if (!strcmp(a, "--machine") && has) machine_path = argv[++i];
         else if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return CLI_OK; }
-        else {
-            cli_error("net pingpong: unknown option or missing value '%s'", a);
-            usage(stderr);
-            return CLI_USAGE;
-        }
+        else return cli_usage_error(usage, "net pingpong: unknown option or missing value '%s'", a);
     }
     machine_config cfg;
     char err[1024];
@@ -246,17 +242,9 @@ static int cmd_exchange(int argc, char **argv) {
         else if (!strcmp(a, "--bytes") && has) bytes_text = argv[++i];
         else if (!strcmp(a, "--machine") && has) machine_path = argv[++i];
         else if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return CLI_OK; }
-        else {
-            cli_error("net exchange: unknown option or missing value '%s'", a);
-            usage(stderr);
-            return CLI_USAGE;
-        }
+        else return cli_usage_error(usage, "net exchange: unknown option or missing value '%s'", a);
     }
-    if (!procs_text) {
-        cli_error("net exchange: --procs P is required");
-        usage(stderr);
-        return CLI_USAGE;
-    }
+    if (!procs_text) return cli_usage_error(usage, "net exchange: --procs P is required");
     machine_config cfg;
     char err[1024];
     if (machine_config_find(machine_path, &cfg, err, sizeof err)) {
@@ -371,7 +359,5 @@ int cmd_net(int argc, char **argv) {
         usage(stdout);
         return CLI_OK;
     }
-    cli_error("net: unknown test '%s' (pingpong or exchange)", argv[1]);
-    usage(stderr);
-    return CLI_USAGE;
+    return cli_usage_error(usage, "net: unknown test '%s' (pingpong or exchange)", argv[1]);
 }

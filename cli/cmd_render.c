@@ -88,14 +88,9 @@ int cmd_render(int argc, char **argv) {
         }
         i++;
     }
-    if (!o.source) {
-        cli_error("render: expected a SCENE (teapot, tree or an .nff file)");
-        usage(stderr);
-        return CLI_USAGE;
-    }
     scene s;
     char err[512];
-    if (cli_scene_load(&o, &s)) return CLI_USAGE;
+    if (cli_scene_required(&o, "render", usage, &s)) return CLI_USAGE;
     cli_frame_size(&(cli_frame_opts){.width = width, .height = height}, &s, &width, &height);
     if (!width) {
         width = s.view.width;

@@ -195,11 +195,8 @@ int cmd_run(int argc, char **argv) {
         }
         i++;
     }
-    if (!so.source || !procs || !scheme) {
-        cli_error("run: expected a SCENE, --procs P and --scheme NAME");
-        usage(stderr);
-        return CLI_USAGE;
-    }
+    if (!so.source || !procs || !scheme)
+        return cli_usage_error(usage, "run: expected a SCENE, --procs P and --scheme NAME");
     char err[4096];
     machine_config mc;
     if (machine_config_find(fo.machine, &mc, err, sizeof err)) {

@@ -102,14 +102,9 @@ int cmd_scene(int argc, char **argv) {
         }
         i++;
     }
-    if (!o.source) {
-        cli_error("scene: expected a SCENE (teapot, tree or an .nff file)");
-        usage(stderr);
-        return CLI_USAGE;
-    }
     scene s;
     char err[512];
-    if (cli_scene_load(&o, &s)) return CLI_USAGE;
+    if (cli_scene_required(&o, "scene", usage, &s)) return CLI_USAGE;
     int rc = CLI_OK;
     if (nff_out && scene_nff_write_file(&s, nff_out, err, sizeof err)) {
         cli_error("%s", err);

@@ -116,11 +116,9 @@ int cmd_sweep(int argc, char **argv) {
         }
         i++;
     }
-    if (!so.source || !schemes_arg || !procs_arg) {
-        cli_error("sweep: expected a SCENE, --schemes a,b and --procs P1,P2,...");
-        usage(stderr);
-        return CLI_USAGE;
-    }
+    if (!so.source || !schemes_arg || !procs_arg)
+        return cli_usage_error(usage,
+                               "sweep: expected a SCENE, --schemes a,b and --procs P1,P2,...");
     char *schemes[MAX_LIST], *plist[MAX_LIST];
     int ns = split("--schemes", schemes_arg, schemes);
     int np = ns < 0 ? -1 : split("--procs", procs_arg, plist);

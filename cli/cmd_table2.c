@@ -24,22 +24,13 @@ static void usage(FILE *f) {
 int cmd_table2(int argc, char **argv) {
     const char *machine_path = NULL, *csv = NULL, *md = NULL;
     int jobs = 2;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return CLI_OK; }
-        if (i + 1 >= argc) { cli_error("table2: %s needs a value", a); return CLI_USAGE; }
-        const char *v = argv[++i];
-        if (!strcmp(a, "--machine")) machine_path = v;
-        else if (!strcmp(a, "--csv")) csv = v;
-        else if (!strcmp(a, "--md")) md = v;
-        else if (!strcmp(a, "--jobs")) {
-            if (cli_parse_int(a, v, 1, 64, &jobs)) return CLI_USAGE;
-        } else {
-            cli_error("table2: unknown option '%s'", a);
-            usage(stderr);
-            return CLI_USAGE;
-        }
-    }
+    const cli_opt opts[] = {{"--machine", .text = &machine_path},
+                            {"--csv", .text = &csv},
+                            {"--md", .text = &md},
+                            {"--jobs", .num = &jobs, .lo = 1, .hi = 64},
+                            {NULL}};
+    int parsed = cli_options("table2", argc, argv, opts, usage);
+    if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     machine_config mc;
     char err[1024];
     if (machine_config_find(machine_path, &mc, err, sizeof err)) {

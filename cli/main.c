@@ -30,6 +30,18 @@ void cli_error(const char *fmt, ...) {
     va_end(ap);
 }
 
+/* An error, then the usage; see cli.h. */
+int cli_usage_error(void (*usage)(FILE *f), const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("deltasim: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    usage(stderr);
+    return CLI_USAGE;
+}
+
 /* Parse a whole number (cli.h). */
 int cli_whole(const char *text, long lo, long hi, long *out) {
     if (!text || !*text) return -1;

@@ -84,6 +84,14 @@ int cli_scene_word(scene_options *o, const char *cmd, const char *word) {
     return 0;
 }
 
+/* The SCENE, required and loaded; see cli.h. */
+int cli_scene_required(const scene_options *o, const char *cmd, void (*usage)(FILE *f),
+                       scene *s) {
+    if (!o->source)
+        return cli_usage_error(usage, "%s: expected a SCENE (teapot, tree or an .nff file)", cmd);
+    return cli_scene_load(o, s) ? CLI_USAGE : CLI_OK;
+}
+
 /* Load the options' scene or say why not; see cli.h. */
 int cli_scene_load(const scene_options *o, scene *s) {
     char err[512];

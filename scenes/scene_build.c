@@ -73,6 +73,18 @@ int scene_build_light(scene_builder *b, const float pos[3],
     return 0;
 }
 
+/* View, SPD's background and white lights (scene_build.h). */
+int scene_build_spd_setting(scene_builder *b, const scene_view *view,
+                            const float (*pos)[3], size_t n) {
+    static const float spd_background[3] = {0.078f, 0.361f, 0.753f};
+    static const float white[3] = {1, 1, 1};
+    b->s->view = *view;
+    memcpy(b->s->background, spd_background, sizeof spd_background);
+    for (size_t i = 0; i < n; i++)
+        if (scene_build_light(b, pos[i], white)) return -1;
+    return 0;
+}
+
 /* Append a polygon as a fan with its Newell normal on every vertex. */
 int scene_build_polygon(scene_builder *b, const double (*v)[3], size_t n) {
     double nx = 0, ny = 0, nz = 0;

@@ -35,6 +35,12 @@ long scene_build_material(scene_builder *b, const scene_material *m);
 int scene_build_light(scene_builder *b, const float pos[3],
                       const float color[3]);
 
+/* The setting an SPD generator writes: its view, the SPD library's
+ * background colour (0.078 0.361 0.753) and n white lights at pos[].
+ * Returns 0 or -1 when memory runs out. */
+int scene_build_spd_setting(scene_builder *b, const scene_view *view,
+                            const float (*pos)[3], size_t n);
+
 /* Append a flat convex polygon as a triangle fan (v0, vi, vi+1), every
  * vertex carrying the polygon's normal (Newell's method; +Z when the
  * polygon has no area). Returns 0 or -1 as scene_build_reserve. */

@@ -106,16 +106,10 @@ static int add_board(scene_builder *b, int n) {
 
 /* The view, lights and background SPD's teapot.c writes. */
 static int add_setting(scene_builder *b) {
-    scene *s = b->s;
     const scene_view view = {{4.86f, 7.2f, 5.4f}, {0, 0, 0}, {0, 0, 1},
                              45.0f, 1.0f, 512, 512};
-    s->view = view;
-    s->background[0] = 0.078f;
-    s->background[1] = 0.361f;
-    s->background[2] = 0.753f;
-    static const float white[3] = {1, 1, 1};
-    static const float l0[3] = {-3.1f, 9.8f, 12.1f}, l1[3] = {11.3f, 5.1f, 8.8f};
-    return scene_build_light(b, l0, white) || scene_build_light(b, l1, white) ? -1 : 0;
+    static const float pos[2][3] = {{-3.1f, 9.8f, 12.1f}, {11.3f, 5.1f, 8.8f}};
+    return scene_build_spd_setting(b, &view, pos, 2);
 }
 
 /* Build the teapot scene (see teapot.h). */

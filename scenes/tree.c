@@ -79,20 +79,12 @@ static void grow(tree_ctx *c, const mat4 m, double scale, int depth) {
 
 /* The view, lights and background SPD's tree.c writes. */
 static int add_setting(scene_builder *b) {
-    scene *s = b->s;
     const scene_view view = {{4.5f, 0.4f, 2.0f}, {0, 0, 1.5f}, {0, 0, 1},
                              45.0f, 1.0f, 512, 512};
-    s->view = view;
-    s->background[0] = 0.078f;
-    s->background[1] = 0.361f;
-    s->background[2] = 0.753f;
-    static const float white[3] = {1, 1, 1};
     static const float pos[7][3] = {{-5, 5, 50}, {30, -30, 30}, {-40, -30, 20},
                                     {10, 30, 40}, {-30, 40, 10}, {50, 25, 20},
                                     {-10, -60, 30}};
-    for (int i = 0; i < 7; i++)
-        if (scene_build_light(b, pos[i], white)) return -1;
-    return 0;
+    return scene_build_spd_setting(b, &view, pos, 7);
 }
 
 /* Build the tree scene (see tree.h). */

@@ -152,3 +152,17 @@ for c in "teapot 8 dpfs 64" "teapot 8 dpfsl 8" "tree 4 dpfsl 64" "tree 8 dpfsl 5
         fail "${name}_fewer_events" "no poll was answered ahead"
     fi
 done
+
+# The paper commands (calibrate, table2, figures) share one option parser:
+# help exits 0, an unknown option, a missing value or a bad number exits 2
+# naming it, before any cell runs.
+for c in calibrate table2 figures; do
+    expect_status "${c}_help" 0 "$DS" $c --help
+    expect_match "${c}_help_usage" "$TMP/out" "^usage: deltasim $c"
+    expect_status "${c}_unknown" 2 "$DS" $c --bogus
+    expect_match "${c}_unknown_named" "$TMP/err" "$c: unknown option '--bogus'"
+    expect_status "${c}_missing_value" 2 "$DS" $c --machine
+    expect_match "${c}_missing_named" "$TMP/err" "$c: --machine needs a value"
+    expect_status "${c}_bad_jobs" 2 "$DS" $c --jobs 0
+    expect_match "${c}_bad_jobs_named" "$TMP/err" "--jobs '0': expected a whole number from 1 to 64"
+done
