@@ -45,6 +45,18 @@ static size_t add_tri(scene *s, const float a[3], const float b[3], const float 
     return s->ntris++;
 }
 
+/* The hand scene (room for 4 triangles) with a square from pixel corner
+ * (16, 16) to (32, 32) of a 64 x 64 view, split on its diagonal into two
+ * triangles (materials 0 and 1) facing the eye. */
+static void square_scene(scene *s) {
+    hand_scene(s, 4, false);
+    float n[3] = {0, 0, 1};
+    float a[3] = {-0.5f, 0.5f, 0}, b[3] = {0, 0.5f, 0}, c[3] = {0, 0, 0}, d[3] = {-0.5f, 0, 0};
+    add_tri(s, a, d, c, n, 0);
+    add_tri(s, a, c, b, n, 1);
+    s->view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
+}
+
 /* Append triangle with per-vertex normals = unit positions (a sphere). */
 static void add_sphere_tri(scene *s, const float a[3], const float b[3], const float c[3]) {
     scene_tri *t = &s->tris[s->ntris++];
@@ -313,12 +325,7 @@ Test(render, top_left_rule_on_pixel_aligned_square) {
      * view maps world x = X / 32 - 1 with 90 degrees; to be exact in fixed
      * point we place the square well inside and count. */
     scene s;
-    hand_scene(&s, 4, false);
-    float n[3] = {0, 0, 1};
-    float a[3] = {-0.5f, 0.5f, 0}, b[3] = {0, 0.5f, 0}, c2[3] = {0, 0, 0}, d[3] = {-0.5f, 0, 0};
-    add_tri(&s, a, d, c2, n, 0);
-    add_tri(&s, a, c2, b, n, 1);
-    s.view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
+    square_scene(&s);
     rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_counts c = {0};
     int *cnt = fragment_counts(ctx, s.ntris, &c);
@@ -840,16 +847,12 @@ Test(render, merge_skips_records_outside_the_frame) {
 
 Test(render, counts_of_one_square) {
     scene s;
-    hand_scene(&s, 4, false);
-    float n[3] = {0, 0, 1};
-    float a[3] = {-0.5f, 0.5f, 0}, b[3] = {0, 0.5f, 0}, c2[3] = {0, 0, 0}, d[3] = {-0.5f, 0, 0};
-    add_tri(&s, a, d, c2, n, 0);
-    add_tri(&s, a, c2, b, n, 1);
+    square_scene(&s);
+    const scene_tri *upper = &s.tris[1];
     float away[3] = {0, 0, -1};
-    add_tri(&s, a, c2, b, away, 1);     /* culled, after lighting */
+    add_tri(&s, upper->p[0], upper->p[1], upper->p[2], away, 1);   /* culled, after lighting */
     s.nlights = 2;
     s.lights[1] = (scene_light){{5, 5, 5}, {1, 1, 1}};
-    s.view = (scene_view){{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 90.0f, 0.5f, 64, 64};
     rast_ctx *ctx = test_prepare(&s, 0, 0);
     rast_frame f;
     rast_counts c = {0};
