@@ -142,8 +142,8 @@ static void promise_quiet(const dpfs *d, size_t i) {
     const machine_config *mc = d->cn->sh->mc;
     uint64_t per_tri = mc->cost.triangle_fetch + mc->cost.poll + mc->nx.probe;
     uint64_t to_flush = (uint64_t)(d->cn->ntris - i) * per_tri;
-    uint64_t to_fill = (uint64_t)(d->cap - d->fill_max) * mc->cost.pixel_append +
-                       mc->cost.triangle_fetch;
+    size_t room = d->fill_max < d->cap ? d->cap - d->fill_max : 0;
+    uint64_t to_fill = (uint64_t)room * mc->cost.pixel_append + mc->cost.triangle_fetch;
     nx_quiet_for(d->cn->nx, to_flush < to_fill ? to_flush : to_fill);
 }
 
