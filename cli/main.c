@@ -20,13 +20,18 @@ static const cli_command commands[] = {
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 
+/* "deltasim: <message>" and a newline on stderr. */
+static void verror(const char *fmt, va_list ap) {
+    fputs("deltasim: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
 /* Print "deltasim: <message>" and a newline to stderr. */
 void cli_error(const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
-    fputs("deltasim: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    verror(fmt, ap);
     va_end(ap);
 }
 
@@ -34,9 +39,7 @@ void cli_error(const char *fmt, ...) {
 int cli_usage_error(void (*usage)(FILE *f), const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
-    fputs("deltasim: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    verror(fmt, ap);
     va_end(ap);
     usage(stderr);
     return CLI_USAGE;
