@@ -283,7 +283,7 @@ int cmd_calibrate(int argc, char **argv) {
                             {"--jobs", .num = &jobs, .lo = 1, .hi = 64},
                             {"--max-iter", .num = &max_iter, .lo = 0, .hi = 1000},
                             {"--dry-run", .flag = &dry},
-                            {NULL}};
+                            {.name = NULL}};
     int parsed = cli_options("calibrate", argc, argv, opts, usage);
     if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     static fit F;

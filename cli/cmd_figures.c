@@ -309,7 +309,7 @@ int cmd_figures(int argc, char **argv) {
                             {"--table", .text = &table},
                             {"--machine", .text = &machine_path},
                             {"--jobs", .num = &jobs, .lo = 1, .hi = 64},
-                            {NULL}};
+                            {.name = NULL}};
     int parsed = cli_options("figures", argc, argv, opts, usage);
     if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     if (mkdir(outdir, 0777) && errno != EEXIST) {

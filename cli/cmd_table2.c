@@ -28,7 +28,7 @@ int cmd_table2(int argc, char **argv) {
                             {"--csv", .text = &csv},
                             {"--md", .text = &md},
                             {"--jobs", .num = &jobs, .lo = 1, .hi = 64},
-                            {NULL}};
+                            {.name = NULL}};
     int parsed = cli_options("table2", argc, argv, opts, usage);
     if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     machine_config mc;
