@@ -1,7 +1,7 @@
 /* queue.h: the pending-event set, a d-ary min-heap with lazy cancellation.
  *
  * Order: (time, rank). The rank is the caller's tie word (the engine's
- * tie rule, engine.c); sim_queue_push ranks by insertion sequence, so
+ * tie rule, sim_int.h); sim_queue_push ranks by insertion sequence, so
  * events at equal times run in the order they were scheduled. The heap
  * holds small keys (time, rank, slot);
  * the payload (fn, arg, data) lives in a slot table, which is also what
