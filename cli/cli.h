@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "machine/config.h"
 #include "scenes/scene.h"
 
 enum { CLI_OK = 0, CLI_INTERNAL = 1, CLI_USAGE = 2 };
@@ -56,6 +57,11 @@ typedef struct cli_opt {
  * the usage to stderr. */
 int cli_options(const char *cmd, int argc, char **argv, const cli_opt *opts,
                 void (*usage)(FILE *f));
+
+/* Load the machine file a command should use (machine_config_find's
+ * search); on failure print its message (file, line and value) and return
+ * -1. */
+int cli_machine_load(const char *path, machine_config *mc);
 
 /* Scene options (--size, --board, --ground, --two-sided, --deal), the same
  * on every command that takes a scene. Looks at argv[*i]: returns 1 and

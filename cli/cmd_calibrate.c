@@ -289,10 +289,7 @@ int cmd_calibrate(int argc, char **argv) {
     static fit F;
     memset(&F, 0, sizeof F);
     F.jobs = jobs;
-    if (machine_config_find(machine_path, &F.base, F.err, sizeof F.err)) {
-        cli_error("%s", F.err);
-        return CLI_USAGE;
-    }
+    if (cli_machine_load(machine_path, &F.base)) return CLI_USAGE;
     char default_fit[sizeof F.base.path + 32];
     if (!fit_path) {
         snprintf(default_fit, sizeof default_fit, "%s", F.base.path);
@@ -306,10 +303,7 @@ int cmd_calibrate(int argc, char **argv) {
         return CLI_USAGE;
     }
     scene_options so = {.source = "teapot", .ground = -1};
-    if (scene_load(&so, &F.teapot, F.err, sizeof F.err)) {
-        cli_error("%s", F.err);
-        return CLI_INTERNAL;
-    }
+    if (cli_scene_load(&so, &F.teapot)) return CLI_INTERNAL;
     for (int s = 0; s < 2; s++)
         for (int i = 0; i < PAPER_NPROCS; i++) {
             cli_cell *c = &F.cells[s * PAPER_NPROCS + i];

@@ -282,11 +282,7 @@ static int figure6(const char *dir, const char *machine_path, const char *name) 
     scene s;
     char err[4300], path[4200];
     scene_options so = {.source = "teapot", .ground = -1};
-    if (machine_config_find(machine_path, &mc, err, sizeof err) ||
-        scene_load(&so, &s, err, sizeof err)) {
-        cli_error("%s", err);
-        return -1;
-    }
+    if (cli_machine_load(machine_path, &mc) || cli_scene_load(&so, &s)) return -1;
     snprintf(path, sizeof path, "%s/%s", dir, name);
     int rc = mosaic_run_write(&s, &mc, "dpfsl", 2, 2, 0, path, err, sizeof err);
     if (rc) cli_error("%s", err);
@@ -323,10 +319,7 @@ int cmd_figures(int argc, char **argv) {
     } else {
         machine_config mc;
         char err[1024];
-        if (machine_config_find(machine_path, &mc, err, sizeof err)) {
-            cli_error("%s", err);
-            return CLI_USAGE;
-        }
+        if (cli_machine_load(machine_path, &mc)) return CLI_USAGE;
         static t2_run t;
         if (t2_execute(&t, &mc, jobs, err, sizeof err)) {
             cli_error("figures: %s", err);

@@ -139,11 +139,7 @@ static int cmd_pingpong(int argc, char **argv) {
         else return cli_usage_error(usage, "net pingpong: unknown option or missing value '%s'", a);
     }
     machine_config cfg;
-    char err[1024];
-    if (machine_config_find(machine_path, &cfg, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_machine_load(machine_path, &cfg)) return CLI_USAGE;
     if (hops_text && parse_num("--hops", hops_text, 1, (uint64_t)cfg.mesh.cols - 1, &hops))
         return CLI_USAGE;
 
@@ -247,10 +243,7 @@ static int cmd_exchange(int argc, char **argv) {
     if (!procs_text) return cli_usage_error(usage, "net exchange: --procs P is required");
     machine_config cfg;
     char err[1024];
-    if (machine_config_find(machine_path, &cfg, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_machine_load(machine_path, &cfg)) return CLI_USAGE;
     uint64_t procs, bytes = 32768;
     int rows, cols;
     if (parse_num("--procs", procs_text, 1, (uint64_t)cfg.mesh.rows * (uint64_t)cfg.mesh.cols, &procs))

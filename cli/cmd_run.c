@@ -199,10 +199,7 @@ int cmd_run(int argc, char **argv) {
         return cli_usage_error(usage, "run: expected a SCENE, --procs P and --scheme NAME");
     char err[4096];
     machine_config mc;
-    if (machine_config_find(fo.machine, &mc, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_machine_load(fo.machine, &mc)) return CLI_USAGE;
     int rows, cols;
     if (machine_choose_shape(&mc, procs, mesh, &rows, &cols, err, sizeof err)) {
         cli_error("run: %s", err);

@@ -125,10 +125,7 @@ int cmd_sweep(int argc, char **argv) {
     if (ns < 0 || np < 0) return CLI_USAGE;
     char err[4096];
     machine_config mc;
-    if (machine_config_find(fo.machine, &mc, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_machine_load(fo.machine, &mc)) return CLI_USAGE;
     int ncells = ns * np;
     cli_cell *cells = calloc((size_t)ncells, sizeof *cells);
     if (!cells) {

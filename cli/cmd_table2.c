@@ -33,10 +33,7 @@ int cmd_table2(int argc, char **argv) {
     if (parsed) return parsed > 0 ? CLI_OK : CLI_USAGE;
     machine_config mc;
     char err[1024];
-    if (machine_config_find(machine_path, &mc, err, sizeof err)) {
-        cli_error("%s", err);
-        return CLI_USAGE;
-    }
+    if (cli_machine_load(machine_path, &mc)) return CLI_USAGE;
     static t2_run t;
     if (t2_execute(&t, &mc, jobs, err, sizeof err)) {
         cli_error("table2: %s", err);

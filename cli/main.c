@@ -45,6 +45,16 @@ int cli_usage_error(void (*usage)(FILE *f), const char *fmt, ...) {
     return CLI_USAGE;
 }
 
+/* The machine file, or its error printed; see cli.h. */
+int cli_machine_load(const char *path, machine_config *mc) {
+    char err[4096];
+    if (machine_config_find(path, mc, err, sizeof err)) {
+        cli_error("%s", err);
+        return -1;
+    }
+    return 0;
+}
+
 /* Parse a whole number (cli.h). */
 int cli_whole(const char *text, long lo, long hi, long *out) {
     if (!text || !*text) return -1;
