@@ -70,21 +70,21 @@ cp "$TMP/out" "$TMP/pp1"
 expect_match "net: pingpong json has points" "$TMP/pp1" '^\{.*"points": \[\{"bytes": 0, "hops": 1, "time_s": [0-9.e+-]+, "time_ps": [0-9]+'
 sizes=$(points "$TMP/pp1" | awk '{print $1}' | tr '\n' ,)
 expect_eq "net: default sizes" "$sizes" "0,64,1024,16384,131072,1048576,"
-bad=""
-while read -r n t; do
-    closed_form "$n" 1
-    [ "$t" = "$W" ] || bad="$bad $n:$t!=$W"
-done < <(points "$TMP/pp1")
-expect_eq "net: pingpong 1 hop = closed form" "$bad" ""
+# check_closed_form NAME FILE HOPS [INI]: every point of FILE is the closed
+# form (for the machine file INI, default the Delta's).
+check_closed_form() {
+    local bad="" n t
+    while read -r n t; do
+        closed_form "$n" "$3" "${4:-$ini}"
+        [ "$t" = "$W" ] || bad="$bad $n:$t!=$W"
+    done < <(points "$2")
+    expect_eq "$1" "$bad" ""
+}
+check_closed_form "net: pingpong 1 hop = closed form" "$TMP/pp1" 1
 
 expect_status "net: pingpong --hops 12" 0 "$DS" net pingpong --hops 12 --json
 cp "$TMP/out" "$TMP/pp12"
-bad=""
-while read -r n t; do
-    closed_form "$n" 12
-    [ "$t" = "$W" ] || bad="$bad $n:$t!=$W"
-done < <(points "$TMP/pp12")
-expect_eq "net: pingpong 12 hops = closed form" "$bad" ""
+check_closed_form "net: pingpong 12 hops = closed form" "$TMP/pp12" 12
 diffs=$(paste <(points "$TMP/pp1") <(points "$TMP/pp12") | awk '{print $4 - $2}' | sort -u)
 expect_eq "net: 12 vs 1 hops differ by a size-independent constant" "$diffs" \
     "$((11 * $(key router_delay_ps)))"
@@ -99,12 +99,7 @@ sed 's/^packet_bytes = .*/packet_bytes = 4096/' "$ini" >"$TMP/pk.ini"
 expect_status "net: pingpong --machine with packets" 0 "$DS" net pingpong --machine "$TMP/pk.ini" \
     --sizes 100,4096,4097,20000,1048576 --hops 5 --json
 cp "$TMP/out" "$TMP/pk"
-bad=""
-while read -r n t; do
-    closed_form "$n" 5 "$TMP/pk.ini"
-    [ "$t" = "$W" ] || bad="$bad $n:$t!=$W"
-done < <(points "$TMP/pk")
-expect_eq "net: packets follow the pipelined closed form" "$bad" ""
+check_closed_form "net: packets follow the pipelined closed form" "$TMP/pk" 5 "$TMP/pk.ini"
 
 DELTASIM_MACHINE=machine/paragon.ini "$DS" net pingpong --sizes 0 --json >"$TMP/para" 2>&1
 expect_match "net: DELTASIM_MACHINE picks the file" "$TMP/para" '"machine": "Intel Paragon XP/S"'

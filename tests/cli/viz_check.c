@@ -99,6 +99,16 @@ typedef struct ev {
 
 static void value(ev *e, const char *key, int depth);
 
+/* A member's key and its ':', and the blanks around them. */
+static void member_key(char *key, size_t n) {
+    ws();
+    str(key, n);
+    ws();
+    if (*pos != ':') die("expected ':'");
+    pos++;
+    ws();
+}
+
 /* An object; members of an event go into e when e is set. */
 static void object(ev *e, int depth) {
     pos++;
@@ -106,12 +116,7 @@ static void object(ev *e, int depth) {
     if (*pos == '}') { pos++; return; }
     for (;;) {
         char key[64];
-        ws();
-        str(key, sizeof key);
-        ws();
-        if (*pos != ':') die("expected ':'");
-        pos++;
-        ws();
+        member_key(key, sizeof key);
         value(e, key, depth + 1);
         ws();
         if (*pos == ',') { pos++; continue; }
@@ -225,12 +230,7 @@ static int check_trace(const char *path, int P, int node) {
     /* the top object: members parsed generically, traceEvents by hand */
     for (;;) {
         char key[64];
-        ws();
-        str(key, sizeof key);
-        ws();
-        if (*pos != ':') die("expected ':'");
-        pos++;
-        ws();
+        member_key(key, sizeof key);
         if (!strcmp(key, "otherData")) {
             const char *a = pos;
             value(NULL, NULL, 1);

@@ -197,6 +197,16 @@ static void load_teapot(scene *s, int size, bool board) {
     cr_assert_eq(scene_load(&o, s, err, sizeof err), 0, "%s", err);
 }
 
+/* The teapot (size, with its board), prepared at w x h and drawn whole
+ * into *ref with its counts in *c: the reference most tests compare with. */
+static rast_ctx *teapot_reference(scene *s, int size, int w, int h, rast_frame *ref,
+                                  rast_counts *c) {
+    load_teapot(s, size, true);
+    rast_ctx *ctx = test_prepare(s, w, h);
+    render_full(ctx, s->ntris, ref, c);
+    return ctx;
+}
+
 /* ------------------------------------------------------------ fill rule */
 
 Test(render, icosphere_watertight_one_sided) {
@@ -408,11 +418,9 @@ Test(render, equal_depth_breaks_by_triangle_index) {
 
 Test(render, shuffled_order_gives_identical_frame) {
     scene s;
-    load_teapot(&s, 6, true);
-    rast_ctx *ctx = test_prepare(&s, 128, 96);
     rast_frame ref, f;
     rast_counts c1 = {0}, c2 = {0};
-    render_full(ctx, s.ntris, &ref, &c1);
+    rast_ctx *ctx = teapot_reference(&s, 6, 128, 96, &ref, &c1);
     uint32_t *perm = malloc(s.ntris * sizeof *perm);
     for (size_t i = 0; i < s.ntris; i++) perm[i] = (uint32_t)i;
     uint64_t st = 12345;
@@ -671,12 +679,10 @@ Test(render, two_sided_lit_from_the_side_facing_the_eye) {
 
 Test(render, routed_targets_merge_back_to_the_full_frame) {
     scene s;
-    load_teapot(&s, 8, true);
     const int W = 96, H = 80;
-    rast_ctx *ctx = test_prepare(&s, W, H);
     rast_frame ref;
     rast_counts cref = {0};
-    render_full(ctx, s.ntris, &ref, &cref);
+    rast_ctx *ctx = teapot_reference(&s, 8, W, H, &ref, &cref);
     cr_assert(active(&ref) > 2000);
 
     for (int kind = 0; kind < 2; kind++) {
@@ -751,12 +757,10 @@ Test(render, routed_targets_merge_back_to_the_full_frame) {
 
 Test(render, block_and_line_frames_equal_the_full_frame) {
     scene s;
-    load_teapot(&s, 8, true);
     const int W = 96, H = 80;
-    rast_ctx *ctx = test_prepare(&s, W, H);
     rast_frame ref;
     rast_counts cref = {0};
-    render_full(ctx, s.ntris, &ref, &cref);
+    rast_ctx *ctx = teapot_reference(&s, 8, W, H, &ref, &cref);
     /* a 4 x 3 tiling: the pixels tested add up to the full frame's */
     uint64_t tested = 0;
     for (int by = 0; by < 3; by++)
@@ -887,11 +891,9 @@ Test(render, counts_of_one_square) {
 
 Test(render, deterministic_frame_and_counts) {
     scene s;
-    load_teapot(&s, 6, true);
-    rast_ctx *ctx = test_prepare(&s, 80, 80);
     rast_frame a, b;
     rast_counts ca = {0}, cb = {0};
-    render_full(ctx, s.ntris, &a, &ca);
+    rast_ctx *ctx = teapot_reference(&s, 6, 80, 80, &a, &ca);
     rast_ctx *ctx2 = test_prepare(&s, 80, 80);
     render_full(ctx2, s.ntris, &b, &cb);
     expect_same_frame(&a, &b);
@@ -908,11 +910,9 @@ Test(render, deterministic_frame_and_counts) {
  * one call over them all. */
 Test(render, prefetch_changes_nothing) {
     scene s;
-    load_teapot(&s, 6, true);
-    rast_ctx *ctx = test_prepare(&s, 80, 80);
     rast_frame a, b;
     rast_counts ca = {0}, cb = {0};
-    render_full(ctx, s.ntris, &a, &ca);
+    rast_ctx *ctx = teapot_reference(&s, 6, 80, 80, &a, &ca);
     cr_assert_eq(rast_frame_init(&b, 80, 80), 0);
     rast_target t = {.frame = &b};
     for (uint32_t i = 0; i < s.ntris; i++) {
