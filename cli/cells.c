@@ -10,6 +10,7 @@
 
 #include "cli/cells.h"
 #include "cli/cli.h"
+#include "cli/run_common.h"
 #include "compose/compose.h"
 
 #define MAX_JOBS 64
@@ -45,6 +46,7 @@ static void run_one(const cli_cell *c, int index, const machine_config *mc,
     };
     comp_result r;
     char err[512] = "";
+    cli_prefault_heap(rows * cols);
     o->status = comp_run(&cfg, &r, NULL, err, sizeof err);
     if (o->status != COMP_OK) {
         snprintf(o->note, sizeof o->note, "%.200s", err);

@@ -230,6 +230,7 @@ int cmd_run(int argc, char **argv) {
     comp_result res;
     rast_frame img;
     double t0 = cli_host_seconds();
+    cli_prefault_heap(rows * cols);
     int rc = comp_run(&cc, &res, &img, err, sizeof err);
     double wall = cli_host_seconds() - t0;
     if (rc != COMP_OK) {

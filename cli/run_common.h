@@ -26,6 +26,10 @@ int cli_frame_option(cli_frame_opts *o, int argc, char **argv, int *i);
  * the aspect ratio). */
 void cli_frame_size(const cli_frame_opts *o, const scene *s, int *w, int *h);
 
+/* Fault in, in one call, the heap a simulated frame of `procs` nodes is
+ * about to allocate (host time only; a no-op where unsupported). */
+void cli_prefault_heap(int procs);
+
 /* Host seconds on a monotonic clock and the peak resident set in MB. */
 double cli_host_seconds(void);
 double cli_peak_rss_mb(void);

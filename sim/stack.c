@@ -20,6 +20,11 @@
  * page that skips over a single guard page is still caught. Costs only
  * address space. */
 #define GUARD_PAGES 16
+/* The top of a stack that every process touches (a node program's frames
+ * with the renderer's), faulted in with the mapping in one call: where a
+ * fault is a trap to a hypervisor, separate first touches cost several
+ * times more. */
+#define PREFAULT_PAGES 3
 #define ALTSTACK_BYTES (64 * 1024)
 
 _Thread_local const sim_stack *sim_stack_running;
@@ -52,6 +57,12 @@ bool sim_stack_alloc(sim_stack *s, size_t size)
         errno = e;
         return false;
     }
+#ifdef MADV_POPULATE_WRITE
+    /* best effort: an older kernel says EINVAL, and the pages fault in
+     * one by one as before */
+    size_t top = PREFAULT_PAGES * ps < usable ? PREFAULT_PAGES * ps : usable;
+    (void)madvise((char *)m + guard + usable - top, top, MADV_POPULATE_WRITE);
+#endif
     s->map = m;
     s->map_size = usable + guard;
     s->lo = (char *)m + guard;

@@ -1,0 +1,58 @@
+/* prefault.c: fault in, all at once, the heap a simulated frame is about to
+ * use.
+ *
+ * A simulated frame allocates many small records (each node's region frame
+ * and maps, every message, every network flow): some 30 KB per node, all
+ * fresh memory, and each fresh page costs a page fault on first touch. On
+ * a virtual machine a fault is a trap to the hypervisor, several
+ * microseconds, and a 512-node frame takes thousands of them. Asking the
+ * kernel to populate the same pages in one call (MADV_POPULATE_WRITE,
+ * Linux 5.14) skips the traps: the heap is grown by one block that is
+ * populated and freed back to malloc's top, where the records are then
+ * carved from. Only host time changes; nothing simulated depends on it.
+ *
+ * glibc only (it relies on a freed block at the top of the main heap
+ * staying there): elsewhere, or on an older kernel, it does nothing.
+ */
+#include <stdint.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "cli/run_common.h"
+
+#if defined(__GLIBC__) && defined(__linux__)
+#include <malloc.h>
+#include <sys/mman.h>
+#endif
+
+/* Heap bytes a simulated node uses, measured on the 512-node DPFSL frames
+ * of the paper's scenes (docs/compose.md, "Host performance"). */
+#define HEAP_PER_NODE ((size_t)32 * 1024)
+/* Beyond this, populating costs more than the faults it saves could. */
+#define HEAP_PREFAULT_MAX ((size_t)64 * 1024 * 1024)
+/* Blocks above this come from their own mapping, not from the heap. */
+#define MMAP_THRESHOLD_DEFAULT ((size_t)128 * 1024)
+
+/* See run_common.h. */
+void cli_prefault_heap(int procs) {
+#if defined(__GLIBC__) && defined(__linux__) && defined(MADV_POPULATE_WRITE)
+    if (procs < 2) return;
+    size_t bytes = (size_t)procs * HEAP_PER_NODE;
+    if (bytes > HEAP_PREFAULT_MAX) bytes = HEAP_PREFAULT_MAX;
+    if (bytes < 4 * MMAP_THRESHOLD_DEFAULT) return;
+    /* the block must come from the heap (not its own mapping), and once
+     * freed must stay there (not be trimmed back to the system) */
+    mallopt(M_MMAP_THRESHOLD, (int)(bytes + MMAP_THRESHOLD_DEFAULT));
+    mallopt(M_TRIM_THRESHOLD, (int)(2 * HEAP_PREFAULT_MAX));
+    char *block = malloc(bytes);
+    mallopt(M_MMAP_THRESHOLD, (int)MMAP_THRESHOLD_DEFAULT);
+    if (!block) return;
+    long ps = sysconf(_SC_PAGESIZE);
+    uintptr_t page = ps > 0 ? (uintptr_t)ps : 4096, lo = ((uintptr_t)block + page - 1) & ~(page - 1);
+    uintptr_t hi = ((uintptr_t)block + bytes) & ~(page - 1);
+    if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_POPULATE_WRITE);
+    free(block);
+#else
+    (void)procs;
+#endif
+}
