@@ -7,9 +7,12 @@
  * a virtual machine a fault is a trap to the hypervisor, several
  * microseconds, and a 512-node frame takes thousands of them. Asking the
  * kernel to populate the same pages in one call (MADV_POPULATE_WRITE,
- * Linux 5.14) skips the traps: the heap is grown by one block that is
- * populated and freed back to malloc's top, where the records are then
- * carved from. Only host time changes; nothing simulated depends on it.
+ * Linux 5.14) skips the traps, and asking for transparent huge pages
+ * (MADV_HUGEPAGE, where the kernel grants them on request) cuts the
+ * address translations the nodes' turns miss on: the heap is grown by one
+ * block that is populated and freed back to malloc's top, where the
+ * records are then carved from. Only host time changes; nothing simulated
+ * depends on it.
  *
  * glibc only (it relies on a freed block at the top of the main heap
  * staying there): elsewhere, or on an older kernel, it does nothing.
@@ -28,8 +31,10 @@
 /* Heap bytes a simulated node uses, measured on the 512-node DPFSL frames
  * of the paper's scenes (docs/compose.md, "Host performance"). */
 #define HEAP_PER_NODE ((size_t)32 * 1024)
-/* Beyond this, populating costs more than the faults it saves could. */
+/* A cap: the block stays with the process until it exits. */
 #define HEAP_PREFAULT_MAX ((size_t)64 * 1024 * 1024)
+/* The x86-64 and arm64 (4 KB granule) transparent huge page. */
+#define HUGE_PAGE_BYTES ((uintptr_t)2 * 1024 * 1024)
 /* Blocks above this come from their own mapping, not from the heap. */
 #define MMAP_THRESHOLD_DEFAULT ((size_t)128 * 1024)
 
@@ -48,8 +53,17 @@ void cli_prefault_heap(int procs) {
     mallopt(M_MMAP_THRESHOLD, (int)MMAP_THRESHOLD_DEFAULT);
     if (!block) return;
     long ps = sysconf(_SC_PAGESIZE);
-    uintptr_t page = ps > 0 ? (uintptr_t)ps : 4096, lo = ((uintptr_t)block + page - 1) & ~(page - 1);
+    uintptr_t page = ps > 0 ? (uintptr_t)ps : 4096;
+    uintptr_t lo = ((uintptr_t)block + page - 1) & ~(page - 1);
     uintptr_t hi = ((uintptr_t)block + bytes) & ~(page - 1);
+#ifdef MADV_HUGEPAGE
+    /* huge pages where the kernel grants them on request: one translation
+     * for 512 small pages, and where translations are shadowed by a
+     * hypervisor, one fill instead of 512 */
+    uintptr_t huge = HUGE_PAGE_BYTES, hlo = (lo + huge - 1) & ~(huge - 1);
+    uintptr_t hhi = hi & ~(huge - 1);
+    if (hhi > hlo) (void)madvise((void *)hlo, hhi - hlo, MADV_HUGEPAGE);
+#endif
     if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_POPULATE_WRITE);
     free(block);
 #else
