@@ -34,6 +34,7 @@ typedef struct dpfs {
     uint64_t cap_mem;       /* node memory of one buffer                */
     int a_last, b_last;     /* last messages counted                    */
     size_t fill_max;        /* records in the fullest buffer, or more   */
+    uint64_t tri_floor_mc;  /* the least any triangle costs to draw     */
 } dpfs;
 
 /* Route index of a final owner, for node cn (see dpfs.route). */
@@ -133,17 +134,17 @@ static size_t fullest(const dpfs *d) {
 }
 
 /* Promise the machine the quiet that rendering triangles i.. gives: this
- * node's next send is a buffer that fills (at least cap - fill_max
- * appended pixels and the triangle that appends them), or the first
- * flush after the last triangle (each triangle left costs at least its
- * fetch, the poll and the iprobe), whichever could come first. Only the
+ * node's next send is a buffer that fills (triangle i's least cost, then
+ * at least cap - fill_max appended pixels) or the first flush after the
+ * last triangle (each triangle left costs at least its least drawing cost,
+ * the poll and the iprobe), whichever could come first. Only the
  * machine's answer to polls depends on it, never a simulated time. */
 static void promise_quiet(const dpfs *d, size_t i) {
     const machine_config *mc = d->cn->sh->mc;
-    uint64_t per_tri = mc->cost.triangle_fetch + mc->cost.poll + mc->nx.probe;
+    uint64_t per_tri = d->tri_floor_mc + mc->cost.poll + mc->nx.probe;
     uint64_t to_flush = (uint64_t)(d->cn->ntris - i) * per_tri;
     size_t room = d->fill_max < d->cap ? d->cap - d->fill_max : 0;
-    uint64_t to_fill = (uint64_t)room * mc->cost.pixel_append + mc->cost.triangle_fetch;
+    uint64_t to_fill = d->tri_floor_mc + (uint64_t)room * mc->cost.pixel_append;
     nx_quiet_for(d->cn->nx, to_flush < to_fill ? to_flush : to_fill);
 }
 
@@ -158,6 +159,9 @@ void comp_dpfs_node(comp_node *cn) {
     comp_shared *sh = cn->sh;
     dpfs d = {.cn = cn, .R = sh->rows, .C = sh->cols, .cap = (size_t)sh->opt.buffer_pixels};
     d.cap_mem = comp_pixel_bytes(cn, d.cap);
+    comp_counts floor = {0};
+    rast_floor_counts(sh->ctx, &floor.r);
+    d.tri_floor_mc = comp_cost_mcycles(sh->mc, &floor);
     uint64_t npix;
     if (comp_frame_cover(&cn->region, &sh->final, is_me, cn, &npix) ||
         comp_map_derive(&sh->final, &d.route, route_of, cn) ||

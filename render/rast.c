@@ -85,6 +85,7 @@ struct rast_ctx {
                                         r, g, b, each in all four lanes */
     rast_mat *mats;
     uint8_t *tflags;
+    rast_counts floor;           /* what every triangle adds at least */
 };
 
 /* A vertex after clip-space transform (doubles from here on). */
@@ -267,6 +268,7 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
      * point to, whatever its winding (SPD's cones are wound against them). */
     c->tflags = malloc(s->ntris ? s->ntris : 1);
     if (!c->tflags) goto oom;
+    bool any_degenerate = false, all_specular = true;
     for (size_t i = 0; i < s->ntris; i++) {
         const scene_tri *t = &s->tris[i];
         float e1[3], e2[3], ng[3], ns[3];
@@ -283,6 +285,17 @@ rast_ctx *rast_prepare(const scene *s, int width, int height, char *err,
         if (ng[0] * ns[0] + ng[1] * ns[1] + ng[2] * ns[2] < 0.0f) fl |= TF_FLIP;
         if (!(len > 0.0f) || !isfinite(len)) fl |= TF_DEGENERATE;
         c->tflags[i] = fl;
+        any_degenerate |= (fl & TF_DEGENERATE) != 0;
+        all_specular &= c->mats[t->material].spec;
+    }
+    /* rast_draw's counts for a triangle before its fate is known: fetched;
+     * unless degenerate, transformed and lit (see rast_draw) */
+    c->floor.tris_in = 1;
+    if (!any_degenerate && s->ntris) {
+        c->floor.verts_transformed = 3;
+        c->floor.verts_lit = 3;
+        c->floor.light_apps = 3 * (uint64_t)c->nlights;
+        if (all_specular) c->floor.light_spec_apps = 3 * (uint64_t)c->nlights;
     }
     return c;
 oom:
@@ -831,6 +844,11 @@ draw_clipped(const rast_ctx *c, v4f cx, v4f cy, v4f cw, const float col[3][3], i
         if (draw_projected(v, tri, t, tr, cnt) < 0) return -1;
     }
     return 0;
+}
+
+/* See rast.h. */
+void rast_floor_counts(const rast_ctx *c, rast_counts *floor) {
+    *floor = c->floor;
 }
 
 /* See rast.h. A scene_tri spans two cache lines at most; its flags and

@@ -149,6 +149,11 @@ int rast_draw(const rast_ctx *ctx, const uint32_t *tris, size_t n,
  * guess the next one. Out-of-range indices are ignored. */
 void rast_prefetch(const rast_ctx *ctx, size_t tri);
 
+/* The counts rast_draw adds for every triangle of this context at the
+ * least, whatever becomes of it (each field a lower bound): for a caller
+ * that must bound the cost of triangles it has not drawn yet. */
+void rast_floor_counts(const rast_ctx *ctx, rast_counts *floor);
+
 /* The colours (0..1, RGB per vertex) rast_draw's lighting gives the three
  * vertices of triangle tri, lit from its front (the side its vertex
  * normals point to) or, with back, from the other side. Counts nothing.

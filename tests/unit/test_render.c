@@ -889,6 +889,68 @@ Test(render, counts_of_one_square) {
     scene_free(&s);
 }
 
+/* Every field of a counts struct is a uint64_t (costs.c reads them so). */
+#define NCOUNTS (sizeof(rast_counts) / sizeof(uint64_t))
+
+Test(render, floor_counts_bound_every_triangle) {
+    /* the teapot with its board, every triangle drawn alone: each adds at
+     * least the floor in every field */
+    scene s;
+    rast_frame ref;
+    rast_counts whole = {0}, floor;
+    rast_ctx *ctx = teapot_reference(&s, 6, 96, 72, &ref, &whole);
+    rast_floor_counts(ctx, &floor);
+    cr_assert_eq(floor.tris_in, 1);
+    rast_frame f;
+    cr_assert_eq(rast_frame_init(&f, 96, 72), 0);
+    rast_target t = {.frame = &f};
+    for (uint32_t i = 0; i < s.ntris; i++) {
+        rast_counts one = {0};
+        cr_assert_eq(rast_draw(ctx, &i, 1, &t, &one), 0);
+        const uint64_t *a = (const uint64_t *)&one, *b = (const uint64_t *)&floor;
+        for (size_t k = 0; k < NCOUNTS; k++)
+            cr_assert_geq(a[k], b[k], "triangle %u, count %zu: %llu < floor %llu", i, k,
+                          (unsigned long long)a[k], (unsigned long long)b[k]);
+    }
+    rast_frame_free(&f);
+    rast_frame_free(&ref);
+    rast_ctx_free(ctx);
+    scene_free(&s);
+
+    /* the square (no degenerate triangle, both materials specular, two
+     * lights): transform and lighting are in the floor */
+    square_scene(&s);
+    s.nlights = 2;
+    s.lights[1] = (scene_light){{5, 5, 5}, {1, 1, 1}};
+    ctx = test_prepare(&s, 0, 0);
+    rast_floor_counts(ctx, &floor);
+    cr_assert_eq(floor.tris_in, 1);
+    cr_assert_eq(floor.verts_transformed, 3);
+    cr_assert_eq(floor.verts_lit, 3);
+    cr_assert_eq(floor.light_apps, 6);
+    cr_assert_eq(floor.light_spec_apps, 6);
+    cr_assert_eq(floor.tris_setup + floor.spans + floor.pix_tested, 0,
+                 "culling and rejection can skip everything after lighting");
+    rast_ctx_free(ctx);
+
+    /* a degenerate triangle is only fetched: the floor drops to that */
+    float p[3] = {0.1f, 0.1f, 0}, n[3] = {0, 0, 1};
+    add_tri(&s, p, p, p, n, 0);
+    ctx = test_prepare(&s, 0, 0);
+    rast_floor_counts(ctx, &floor);
+    cr_assert_eq(floor.tris_in, 1);
+    cr_assert_eq(floor.verts_transformed + floor.light_apps + floor.light_spec_apps, 0);
+    rast_counts c = {0};
+    uint32_t last = (uint32_t)s.ntris - 1;
+    cr_assert_eq(rast_frame_init(&f, 64, 64), 0);
+    cr_assert_eq(rast_draw(ctx, &last, 1, &t, &c), 0);
+    cr_assert_eq(c.tris_in, 1);
+    cr_assert_eq(c.verts_transformed, 0);
+    rast_frame_free(&f);
+    rast_ctx_free(ctx);
+    scene_free(&s);
+}
+
 Test(render, deterministic_frame_and_counts) {
     scene s;
     rast_frame a, b;
