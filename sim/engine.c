@@ -84,12 +84,10 @@ void sim_destroy(sim_engine *eng)
     if (!eng)
         return;
     for (int i = 0; i < eng->nprocs; i++) {
-        sim_stack_free(&eng->procs[i]->stack);
         free(eng->procs[i]->name);
         free(eng->procs[i]);
     }
-    for (int i = 0; i < eng->npool; i++)
-        sim_stack_free(&eng->pool[i]);
+    sim_stack_set_free(&eng->stacks);
     free(eng->pool);
     free(eng->procs);
     sim_queue_free(&eng->q);

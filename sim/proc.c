@@ -42,14 +42,16 @@ static void copy_why(sim_proc *p, const char *why)
 #define STACK_COLOUR_STEP ((size_t)17 * 64)   /* 17 is odd: all 64 lines */
 
 /* Take a stack for a starting process: a finished process's if one is
- * free, a new mapping otherwise. Exits 1 when the mapping fails. */
+ * free, a fresh one from the engine's set otherwise. Exits 1 when the
+ * mapping fails. */
 static void take_stack(sim_engine *eng, sim_proc *p)
 {
+    if (!eng->stacks.usable)
+        sim_stack_set_init(&eng->stacks, eng->cfg.stack_bytes + STACK_COLOUR_SPAN);
     if (eng->npool > 0) {
         p->stack = eng->pool[--eng->npool];
         sim_stack_reset(&p->stack);
-    } else if (!sim_stack_alloc(&p->stack,
-                                eng->cfg.stack_bytes + STACK_COLOUR_SPAN)) {
+    } else if (!sim_stack_take(&eng->stacks, &p->stack)) {
         sim_fatal("cannot map a %zu byte stack for process '%s'",
                   eng->cfg.stack_bytes, p->name);
     }

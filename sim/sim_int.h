@@ -68,6 +68,7 @@ struct sim_engine {
     sim_time same_time_at;  /* for the zero-time loop rule */
     uint64_t same_time_events;
     uint64_t instant_limit;
+    sim_stack_set stacks;   /* every process's stack (sized on first use) */
     sim_stack *pool;        /* stacks of finished processes, for reuse */
     int npool, pool_cap;
 };

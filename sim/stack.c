@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -20,11 +21,6 @@
  * page that skips over a single guard page is still caught. Costs only
  * address space. */
 #define GUARD_PAGES 16
-/* The top of a stack that every process touches (a node program's frames
- * with the renderer's), faulted in with the mapping in one call: where a
- * fault is a trap to a hypervisor, separate first touches cost several
- * times more. */
-#define PREFAULT_PAGES 3
 #define ALTSTACK_BYTES (64 * 1024)
 
 _Thread_local const sim_stack *sim_stack_running;
@@ -40,34 +36,73 @@ static size_t page_size(void)
     return ps;
 }
 
-/* Map the stack and protect its guard. Returns false on failure. */
-bool sim_stack_alloc(sim_stack *s, size_t size)
+/* A chunk of the set: one mapping holding `nslots` guard-and-stack slots,
+ * the first `used` of them handed out. */
+struct sim_stack_chunk {
+    sim_stack_chunk *next;
+    char *map;
+    size_t map_size;
+    int nslots, used;
+};
+
+/* Slots in the set's k-th chunk: 16, 32, ... up to 512, so that a few
+ * processes map little and hundreds take a handful of mappings. */
+static int chunk_slots(int k)
+{
+    return 16 << (k < 5 ? k : 5);
+}
+
+/* Prepare an empty set of stacks of at least `size` usable bytes. */
+void sim_stack_set_init(sim_stack_set *set, size_t size)
 {
     size_t ps = page_size();
-    size_t usable = (size + ps - 1) / ps * ps;
-    size_t guard = GUARD_PAGES * ps;
-    memset(s, 0, sizeof *s);
-    void *m = mmap(NULL, usable + guard, PROT_READ | PROT_WRITE,
-                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    if (m == MAP_FAILED)
+    memset(set, 0, sizeof *set);
+    set->asked = size;
+    set->usable = (size + ps - 1) / ps * ps;
+    set->guard = GUARD_PAGES * ps;
+}
+
+/* Map a new chunk at the head of the set. Returns false on failure. */
+static bool add_chunk(sim_stack_set *set)
+{
+    sim_stack_chunk *c = malloc(sizeof *c);
+    if (!c)
         return false;
-    if (mprotect(m, guard, PROT_NONE) != 0) {
+    c->nslots = chunk_slots(set->nchunks);
+    c->used = 0;
+    c->map_size = (size_t)c->nslots * (set->guard + set->usable);
+    void *m = mmap(NULL, c->map_size, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (m == MAP_FAILED) {
         int e = errno;
-        munmap(m, usable + guard);
+        free(c);
         errno = e;
         return false;
     }
-#ifdef MADV_POPULATE_WRITE
-    /* best effort: an older kernel says EINVAL, and the pages fault in
-     * one by one as before */
-    size_t top = PREFAULT_PAGES * ps < usable ? PREFAULT_PAGES * ps : usable;
-    (void)madvise((char *)m + guard + usable - top, top, MADV_POPULATE_WRITE);
-#endif
-    s->map = m;
-    s->map_size = usable + guard;
-    s->lo = (char *)m + guard;
-    s->size = usable;
-    s->asked = size;
+    c->map = m;
+    c->next = set->chunks;
+    set->chunks = c;
+    set->nchunks++;
+    return true;
+}
+
+/* Hand out the next slot, its guard protected. */
+bool sim_stack_take(sim_stack_set *set, sim_stack *s)
+{
+    memset(s, 0, sizeof *s);
+    sim_stack_chunk *c = set->chunks;
+    if ((!c || c->used == c->nslots) && !add_chunk(set))
+        return false;
+    c = set->chunks;
+    char *slot = c->map + (size_t)c->used * (set->guard + set->usable);
+    if (mprotect(slot, set->guard, PROT_NONE) != 0)
+        return false;
+    c->used++;
+    s->map = slot;
+    s->map_size = set->guard + set->usable;
+    s->lo = slot + set->guard;
+    s->size = set->usable;
+    s->asked = set->asked;
     return true;
 }
 
@@ -82,18 +117,26 @@ void sim_stack_reset(sim_stack *s)
 #endif
 }
 
-/* Unmap the stack. Under ASan the shadow of the usable part is cleared
+/* Unmap every chunk. Under ASan the shadow of the used slots is cleared
  * first: a coroutine that never returned leaves poisoned frames behind,
  * which would otherwise haunt whatever is mapped there next. */
-void sim_stack_free(sim_stack *s)
+void sim_stack_set_free(sim_stack_set *set)
 {
-    if (!s->map)
-        return;
+    sim_stack_chunk *c = set->chunks;
+    while (c) {
+        sim_stack_chunk *next = c->next;
 #if SIM_CTX_ASAN
-    __asan_unpoison_memory_region(s->lo, s->size);
+        for (int i = 0; i < c->used; i++)
+            __asan_unpoison_memory_region(
+                c->map + (size_t)i * (set->guard + set->usable) + set->guard,
+                set->usable);
 #endif
-    munmap(s->map, s->map_size);
-    memset(s, 0, sizeof *s);
+        munmap(c->map, c->map_size);
+        free(c);
+        c = next;
+    }
+    set->chunks = NULL;
+    set->nchunks = 0;
 }
 
 #if !SIM_CTX_ASAN

@@ -2,10 +2,14 @@
  * timeouts, hooks, many processes. */
 #include <criterion/criterion.h>
 
+#include <errno.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sim/sim.h"
+#include "sim/stack.h"
 
 /* ---- clocks and sync ------------------------------------------------ */
 
@@ -202,6 +206,51 @@ Test(sim_proc, four_thousand_processes_interleave_sleeps)
     uint64_t h1 = run_many();
     uint64_t h2 = run_many();
     cr_assert_eq(h1, h2, "two runs interleaved differently");
+}
+
+/* ---- the stack set -------------------------------------------------- */
+
+/* Whether the byte at p can be read: write(2) from it fails with EFAULT
+ * where it cannot, instead of faulting. */
+static bool readable(int fd, const void *p)
+{
+    ssize_t w = write(fd, p, 1);
+    return w == 1 || errno != EFAULT;
+}
+
+Test(sim_proc, stack_set_hands_out_disjoint_guarded_stacks)
+{
+    enum { N = 60 };   /* three chunks: 16 + 32 + 64 slots */
+    sim_stack_set set;
+    sim_stack st[N];
+    sim_stack_set_init(&set, 20000);
+    cr_assert_geq(set.usable, 20000);
+    cr_assert_eq(set.usable % 4096, 0);
+    FILE *sink = tmpfile();
+    cr_assert_not_null(sink);
+    int fd = fileno(sink);
+    for (int i = 0; i < N; i++) {
+        cr_assert(sim_stack_take(&set, &st[i]), "stack %d: %s", i, strerror(errno));
+        cr_assert_eq(st[i].size, set.usable);
+        cr_assert_eq(st[i].asked, 20000);
+        cr_assert_eq((char *)st[i].lo - (char *)st[i].map, (ptrdiff_t)set.guard);
+        char *lo = st[i].lo;
+        lo[0] = 1;                       /* both ends are writable */
+        lo[st[i].size - 1] = 2;
+        cr_assert(!readable(fd, lo - 1), "stack %d: the byte below is not guarded", i);
+        cr_assert(!readable(fd, st[i].map), "stack %d: its guard's first byte is readable", i);
+    }
+    cr_assert_eq(set.nchunks, 3);
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < i; j++) {
+            uintptr_t a = (uintptr_t)st[i].map, b = (uintptr_t)st[j].map;
+            cr_assert(a + st[i].map_size <= b || b + st[j].map_size <= a,
+                      "stacks %d and %d overlap", i, j);
+        }
+    sim_stack_set_free(&set);
+    cr_assert_eq(set.nchunks, 0);
+    cr_assert_null(set.chunks);
+    fclose(sink);
 }
 
 /* ---- conditions ------------------------------------------------------ */
