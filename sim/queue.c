@@ -1,26 +1,20 @@
-/* queue.c: d-ary min-heap of (time, seq, slot) keys with a slot table for
- * payloads and lazy cancellation. See queue.h for the complexity. */
+/* queue.c: a radix heap of (time, rank, slot) keys with a slot table for
+ * payloads and lazy cancellation. See queue.h for the order and the
+ * complexity.
+ *
+ * Keys live in 65 buckets by their time's distance from `base`, the time
+ * of the last minimum: bucket 0 holds the keys at exactly `base`, kept in
+ * rank order; bucket b >= 1 the keys whose time differs from `base` first
+ * in bit b - 1 (counting from 0). Since no key is ever pushed below the
+ * last minimum's time, a key only moves to lower buckets, at most 64
+ * times, and usually once or twice: when bucket 0 runs dry, the lowest
+ * non-empty bucket is scanned for its least time, which becomes `base`,
+ * and its keys are spread over the buckets below. */
 #include "sim/queue.h"
 
 #include <stdio.h>
 #include <stdlib.h>
-
-#define D SIM_QUEUE_ARITY
-
-/* (time, rank) order. */
-static inline bool key_less(const sim_qkey *a, const sim_qkey *b)
-{
-    /* Short-circuit form: measured faster than a branch-free one
-     * (docs/engine.md), since ties are rare and the time test decides. */
-    return a->t < b->t || (a->t == b->t && a->seq < b->seq);
-}
-
-/* The same order as one 128-bit number: time (never negative: events are
- * scheduled at or after now, which starts at 0) above seq. */
-static inline unsigned __int128 wide_key(const sim_qkey *k)
-{
-    return (unsigned __int128)(uint64_t)k->t << 64 | k->seq;
-}
+#include <string.h>
 
 /* realloc; on out of memory, print a message and exit 1. */
 static void *xrealloc(void *p, size_t n)
@@ -36,53 +30,58 @@ static void *xrealloc(void *p, size_t n)
 /* Initialize an empty queue. */
 void sim_queue_init(sim_queue *q)
 {
-    q->heap = NULL;
-    q->n = q->cap = q->dead = 0;
-    q->slots = NULL;
-    q->nslots = q->slot_cap = 0;
+    memset(q, 0, sizeof *q);
     q->free_head = UINT32_MAX;
-    q->seq = 0;
 }
 
-/* Free the heap and the slot table. */
+/* Free the buckets and the slot table. */
 void sim_queue_free(sim_queue *q)
 {
-    free(q->heap);
+    for (int b = 0; b < SIM_QUEUE_BUCKETS; b++)
+        free(q->bucket[b].key);
     free(q->slots);
     sim_queue_init(q);
 }
 
-/* Move the key at hole i up to its place. */
-static inline void sift_up(sim_qkey *h, uint32_t i, sim_qkey k)
+/* The bucket of time t relative to base (t >= base). */
+static inline int bucket_of(sim_time base, sim_time t)
 {
-    while (i > 0) {
-        uint32_t parent = (i - 1) / D;
-        if (!key_less(&k, &h[parent]))
-            break;
-        h[i] = h[parent];
-        i = parent;
-    }
-    h[i] = k;
+    uint64_t x = (uint64_t)t ^ (uint64_t)base;
+    return x ? 64 - __builtin_clzll(x) : 0;
 }
 
-/* Move key k down from hole i in a heap of n entries. */
-static inline void sift_down(sim_qkey *h, uint32_t n, uint32_t i, sim_qkey k)
+/* Append key k to bucket b. */
+static inline void append(sim_queue *q, int b, sim_qkey k)
 {
-    for (;;) {
-        uint32_t c = D * i + 1;
-        if (c >= n)
-            break;
-        uint32_t best = c;
-        uint32_t end = c + D < n ? c + D : n;
-        for (uint32_t j = c + 1; j < end; j++)
-            if (key_less(&h[j], &h[best]))
-                best = j;
-        if (!key_less(&h[best], &k))
-            break;
-        h[i] = h[best];
-        i = best;
+    sim_qbucket *bk = &q->bucket[b];
+    if (bk->n == bk->cap) {
+        if (bk->cap >= UINT32_MAX / 2) {
+            fprintf(stderr, "deltasim: too many pending events\n");
+            exit(1);
+        }
+        bk->cap = bk->cap ? bk->cap * 2 : 16;
+        bk->key = xrealloc(bk->key, (size_t)bk->cap * sizeof *bk->key);
     }
-    h[i] = k;
+    if (!bk->n || k.t < bk->least)
+        bk->least = k.t;
+    bk->key[bk->n++] = k;
+    if (b)
+        q->mask |= 1ull << (b - 1);
+}
+
+/* Put key k of time base into bucket 0 at its rank: at the end in the
+ * engine's use (a key pushed at the current instant outranks every key
+ * already there), else moved down past the greater ranks. */
+static void insert_ranked(sim_queue *q, sim_qkey k)
+{
+    append(q, 0, k);
+    sim_qbucket *b0 = &q->bucket[0];
+    uint32_t i = b0->n - 1;
+    while (i > q->head0 && b0->key[i - 1].seq > k.seq) {
+        b0->key[i] = b0->key[i - 1];
+        i--;
+    }
+    b0->key[i] = k;
 }
 
 /* A free payload slot (reused first, else a new one); exits 1 on too many
@@ -115,6 +114,38 @@ static inline void slot_release(sim_queue *q, uint32_t s)
     q->free_head = s;
 }
 
+/* Rebase every key on a new, lower base time (a key pushed below the last
+ * minimum's time, which the engine never does between a pop and the next
+ * top): O(n), and the order is unchanged. */
+static void rebase(sim_queue *q, sim_time base)
+{
+    sim_qkey *all = NULL;
+    uint32_t n = 0, cap = 0;
+    for (int b = 0; b < SIM_QUEUE_BUCKETS; b++) {
+        sim_qbucket *bk = &q->bucket[b];
+        uint32_t from = b ? 0 : q->head0;
+        for (uint32_t i = from; i < bk->n; i++) {
+            if (n == cap) {
+                cap = cap ? cap * 2 : 64;
+                all = xrealloc(all, (size_t)cap * sizeof *all);
+            }
+            all[n++] = bk->key[i];
+        }
+        bk->n = 0;
+    }
+    q->head0 = 0;
+    q->mask = 0;
+    q->base = base;
+    for (uint32_t i = 0; i < n; i++) {
+        int b = bucket_of(base, all[i].t);
+        if (b)
+            append(q, b, all[i]);
+        else
+            insert_ranked(q, all[i]);
+    }
+    free(all);
+}
+
 /* Insert an event ranked by insertion sequence (queue.h). */
 sim_event_id sim_queue_push(sim_queue *q, sim_time t, sim_event_fn fn,
                             void *arg, uint64_t data)
@@ -133,36 +164,39 @@ sim_event_id sim_queue_push_ranked(sim_queue *q, sim_time t, uint64_t rank,
     sl->fn = fn;
     sl->arg = arg;
     sl->data = data;
-    if (q->n == q->cap) {
-        if (q->cap >= UINT32_MAX / 2) {
-            fprintf(stderr, "deltasim: too many pending events\n");
-            exit(1);
-        }
-        q->cap = q->cap ? q->cap * 2 : 256;
-        q->heap = xrealloc(q->heap, (size_t)q->cap * sizeof *q->heap);
-    }
+    if (__builtin_expect(t < q->base, 0))
+        rebase(q, t);
     sim_qkey k = { .t = t, .seq = rank, .slot = s, .pad_ = 0 };
-    sift_up(q->heap, q->n++, k);
+    int b = bucket_of(q->base, t);
+    if (b)
+        append(q, b, k);
+    else
+        insert_ranked(q, k);
+    q->n++;
     return ((uint64_t)sl->gen << 32) | ((uint64_t)s + 1);
 }
 
-/* Drop every dead entry and re-heapify: O(n), done only when dead entries
- * outnumber live ones, so amortized O(1) per cancellation. */
+/* Drop every dead key: O(n), done only when dead keys outnumber live
+ * ones, so amortized O(1) per cancellation. */
 static void rebuild(sim_queue *q)
 {
-    uint32_t m = 0;
-    for (uint32_t i = 0; i < q->n; i++) {
-        uint32_t s = q->heap[i].slot;
-        if (q->slots[s].fn)
-            q->heap[m++] = q->heap[i];
-        else
-            slot_release(q, s);
+    for (int b = 0; b < SIM_QUEUE_BUCKETS; b++) {
+        sim_qbucket *bk = &q->bucket[b];
+        uint32_t from = b ? 0 : q->head0, m = 0;
+        for (uint32_t i = from; i < bk->n; i++) {
+            uint32_t s = bk->key[i].slot;
+            if (q->slots[s].fn)
+                bk->key[m++] = bk->key[i];
+            else
+                slot_release(q, s);
+        }
+        bk->n = m;
+        if (b && !m)
+            q->mask &= ~(1ull << (b - 1));
     }
-    q->n = m;
+    q->head0 = 0;
+    q->n -= q->dead;
     q->dead = 0;
-    if (m > 1)
-        for (uint32_t i = (m - 2) / D + 1; i-- > 0;)
-            sift_down(q->heap, m, i, q->heap[i]);
 }
 
 /* Mark the event cancelled if it is still pending. */
@@ -182,68 +216,72 @@ bool sim_queue_cancel(sim_queue *q, sim_event_id id)
     return true;
 }
 
-/* Remove the root, refilling the hole with the last entry. The hole
- * first walks down to a leaf along the smaller children, then the last
- * entry (usually among the latest, so it belongs near the bottom) moves up
- * from there: fewer comparisons than sifting it down from the root, and
- * the same heap order (the result is a valid heap of the same keys; which
- * key is on top never depends on the layout, since keys are unique). */
-static inline void remove_root(sim_queue *q)
+/* Bucket 0 is empty: make the least time of the lowest non-empty bucket
+ * the new base and spread that bucket's keys over the buckets below.
+ * Returns false when no key is left. (The least time may be a dead key's:
+ * then it is dropped from bucket 0 by the caller, and the base is still
+ * no later than any live key.) */
+static bool refill(sim_queue *q)
 {
-    uint32_t n = --q->n;
-    if (n == 0)
-        return;
-    sim_qkey *h = q->heap;
-    sim_qkey last = h[n];
-    uint32_t i = 0;
-    for (;;) {
-        uint32_t c = D * i + 1;
-        if (c >= n)
-            break;
-        uint32_t best = c;
-        if (c + D <= n) {
-            /* a full family: pick the smallest child without branches
-             * (which child wins is random, so branches mispredict) */
-            unsigned __int128 bk = wide_key(&h[c]);
-            for (uint32_t j = c + 1; j < c + D; j++) {
-                unsigned __int128 k = wide_key(&h[j]);
-                bool lt = k < bk;
-                best = lt ? j : best;
-                bk = lt ? k : bk;
-            }
-        } else {
-            for (uint32_t j = c + 1; j < n; j++)
-                if (key_less(&h[j], &h[best]))
-                    best = j;
-        }
-        h[i] = h[best];
-        i = best;
+    q->bucket[0].n = 0;
+    q->head0 = 0;
+    if (!q->mask)
+        return false;
+    int b = __builtin_ctzll(q->mask) + 1;
+    sim_qbucket *bk = &q->bucket[b];
+    q->mask &= ~(1ull << (b - 1));
+    sim_time least = bk->least;
+    uint32_t n = bk->n;
+    bk->n = 0;
+    q->base = least;
+    /* every key moves strictly below b, so the appends never touch bk */
+    for (uint32_t i = 0; i < n; i++) {
+        sim_qkey k = bk->key[i];
+        int nb = bucket_of(least, k.t);
+        if (nb)
+            append(q, nb, k);
+        else
+            insert_ranked(q, k);
     }
-    sift_up(h, i, last);
+    return true;
 }
 
 /* The earliest live key, or NULL. */
 const sim_qkey *sim_queue_top(sim_queue *q)
 {
-    while (q->n > 0) {
-        uint32_t s = q->heap[0].slot;
-        if (q->slots[s].fn)
-            return &q->heap[0];
-        slot_release(q, s);
-        q->dead--;
-        remove_root(q);
+    for (;;) {
+        sim_qbucket *b0 = &q->bucket[0];
+        while (q->head0 < b0->n) {
+            uint32_t s = b0->key[q->head0].slot;
+            if (q->slots[s].fn)
+                return &b0->key[q->head0];
+            slot_release(q, s);
+            q->dead--;
+            q->n--;
+            q->head0++;
+        }
+        if (!refill(q))
+            return NULL;
     }
-    return NULL;
 }
 
-/* Remove the top (live) entry, returning its payload. */
+/* Remove the top (live) key, returning its payload. */
 void sim_queue_pop(sim_queue *q, sim_event_fn *fn, void **arg, uint64_t *data)
 {
-    uint32_t s = q->heap[0].slot;
+    uint32_t s = q->bucket[0].key[q->head0].slot;
     sim_qslot *sl = &q->slots[s];
     *fn = sl->fn;
     *arg = sl->arg;
     *data = sl->data;
     slot_release(q, s);
-    remove_root(q);
+    q->head0++;
+    q->n--;
+    /* a long instant (keys pushed at the current time while others are
+     * popped) would otherwise only grow bucket 0 */
+    sim_qbucket *b0 = &q->bucket[0];
+    if (q->head0 > 1024 && q->head0 > b0->n / 2) {
+        memmove(b0->key, b0->key + q->head0, (size_t)(b0->n - q->head0) * sizeof *b0->key);
+        b0->n -= q->head0;
+        q->head0 = 0;
+    }
 }

@@ -1,18 +1,21 @@
-/* queue.h: the pending-event set, a d-ary min-heap with lazy cancellation.
+/* queue.h: the pending-event set, a radix heap with lazy cancellation.
  *
  * Order: (time, rank). The rank is the caller's tie word (the engine's
  * tie rule, sim_int.h); sim_queue_push ranks by insertion sequence, so
- * events at equal times run in the order they were scheduled. The heap
- * holds small keys (time, rank, slot);
- * the payload (fn, arg, data) lives in a slot table, which is also what
- * cancellation marks: a cancelled event stays in the heap until it reaches
- * the top (or until dead entries outnumber live ones, when the heap is
- * rebuilt without them), so cancel is O(1).
+ * events at equal times run in the order they were scheduled. Keys
+ * (time, rank, slot) sit in buckets by how far their time is from the
+ * last minimum's (queue.c); the payload (fn, arg, data) lives in a slot
+ * table, which is also what cancellation marks: a cancelled event stays
+ * in its bucket until it is met (or until dead entries outnumber live
+ * ones, when every bucket is swept), so cancel is O(1).
  *
- * Complexity with n entries in the heap: schedule O(log n), pop O(log n)
- * (amortized over skipped dead entries), cancel O(1), top O(1) amortized.
- * The arity (SIM_QUEUE_ARITY, 2 or 4) was chosen by measurement
- * (docs/engine.md).
+ * A radix heap wants keys pushed no earlier than the last minimum's time,
+ * which the engine guarantees between a pop and the next top (nothing is
+ * scheduled in the past); a push below it is still correct, at O(n).
+ * Complexity with n entries: push O(1); pop O(1) amortized plus at most
+ * 64 moves of each key over its life (usually one or two); cancel O(1);
+ * top O(1) amortized. Chosen by measurement over the 4-ary heap it
+ * replaced (docs/engine.md).
  */
 #ifndef SIM_QUEUE_H
 #define SIM_QUEUE_H
@@ -22,9 +25,7 @@
 
 #include "sim/sim.h"
 
-#ifndef SIM_QUEUE_ARITY
-#define SIM_QUEUE_ARITY 4
-#endif
+#define SIM_QUEUE_BUCKETS 65   /* bucket 0: the last minimum's time */
 
 typedef struct sim_qkey {
     sim_time t;
@@ -41,10 +42,19 @@ typedef struct sim_qslot {
     uint32_t next_free;
 } sim_qslot;
 
+typedef struct sim_qbucket {
+    sim_qkey *key;
+    uint32_t n, cap;
+    sim_time least;      /* no key here is earlier (dead ones included) */
+} sim_qbucket;
+
 typedef struct sim_queue {
-    sim_qkey *heap;
-    uint32_t n, cap;     /* entries in the heap, live or dead */
-    uint32_t dead;       /* cancelled entries still in the heap */
+    sim_qbucket bucket[SIM_QUEUE_BUCKETS];
+    uint32_t head0;      /* bucket 0's keys before this are popped */
+    uint64_t mask;       /* bit b - 1 set: bucket b (1..64) holds keys */
+    sim_time base;       /* the time of bucket 0's keys: the last minimum */
+    uint32_t n;          /* entries in the buckets, live or dead */
+    uint32_t dead;       /* cancelled entries still in the buckets */
     sim_qslot *slots;
     uint32_t nslots, slot_cap, free_head;
     uint64_t seq;        /* next insertion sequence number */

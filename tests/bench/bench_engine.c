@@ -233,7 +233,7 @@ static void nop_event(sim_engine *eng, void *arg, uint64_t data)
 }
 
 /* Nanoseconds per hold operation (pop the minimum, push it back later)
- * on a queue of n entries: what the heap's arity is chosen by. */
+ * on a queue of n entries: what the queue's structure is chosen by. */
 static double hold_ns(uint32_t n, uint64_t ops)
 {
     sim_queue q;
@@ -271,8 +271,7 @@ int main(int argc, char **argv)
                 if (v < best)
                     best = v;
             }
-            printf("queue: %.1f ns/hold %u entries, arity %d\n", best,
-                   sizes[i], SIM_QUEUE_ARITY);
+            printf("queue: %.1f ns/hold %u entries\n", best, sizes[i]);
         }
         return 0;
     }
