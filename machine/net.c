@@ -32,6 +32,7 @@ struct flow {
     net_transfer *t;
     uint64_t stream_bw;    /* bottleneck bandwidth, bytes/s             */
     sim_time last_release0;
+    flow *next_spare;      /* in the network's spare list               */
     int len;               /* channels in the route: hops + 2           */
     int *route;
     worm *worms;
@@ -45,6 +46,9 @@ typedef struct channel {
     net_channel_stats st;
 } channel;
 
+/* Single-packet flows are kept for reuse by route length up to this. */
+#define SPARE_LENS 128
+
 struct net {
     sim_engine *eng;
     machine_config cfg;
@@ -54,6 +58,7 @@ struct net {
     bool granting;
     net_totals tot;
     uint64_t in_flight;
+    flow *spare[SPARE_LENS];   /* finished one-packet flows, by route length */
 };
 
 static void process_grants(net *n);
@@ -76,6 +81,12 @@ net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) 
  * that still holds events for them must not be run again). */
 void net_destroy(net *n) {
     if (!n) return;
+    for (int len = 0; len < SPARE_LENS; len++)
+        while (n->spare[len]) {
+            flow *next = n->spare[len]->next_spare;
+            free(n->spare[len]);
+            n->spare[len] = next;
+        }
     free(n->ch);
     free(n);
 }
@@ -135,6 +146,30 @@ static void ev_injected(sim_engine *eng, void *arg, uint64_t data) {
     if (t->injected) t->injected(t, t->injected_at);
 }
 
+/* A flow of `len` channels and `count` worms: a spare one-packet flow of
+ * that length if any (a run sends tens of thousands, few at once), else a
+ * new one. Aborts when out of memory. */
+static flow *take_flow(net *n, int len, int count) {
+    if (count == 1 && len < SPARE_LENS && n->spare[len]) {
+        flow *f = n->spare[len];
+        n->spare[len] = f->next_spare;
+        return f;
+    }
+    flow *f = malloc(sizeof *f + (size_t)len * sizeof(int) + (size_t)count * sizeof(worm));
+    if (!f) abort();   /* out of host memory: nothing sensible to simulate */
+    return f;
+}
+
+/* Keep a finished one-packet flow for reuse, free any other. */
+static void release_flow(net *n, flow *f) {
+    if (f->t->packets == 1 && f->len < SPARE_LENS) {
+        f->next_spare = n->spare[f->len];
+        n->spare[f->len] = f;
+    } else {
+        free(f);
+    }
+}
+
 /* Event: the last tail reached the destination; the flow is finished. */
 static void ev_delivered(sim_engine *eng, void *arg, uint64_t data) {
     (void)eng;
@@ -142,7 +177,7 @@ static void ev_delivered(sim_engine *eng, void *arg, uint64_t data) {
     flow *f = (flow *)(uintptr_t)data;
     net_transfer *t = f->t;
     n->in_flight--;
-    free(f);
+    release_flow(n, f);
     if (t->delivered) t->delivered(t, t->delivered_at);
 }
 
@@ -252,8 +287,7 @@ void net_send(net *n, net_transfer *t) {
     int hops = mesh_hops(&n->m, t->src, t->dst);
     int len = hops + 2;
     int count = packet_count(n, t->bytes);
-    flow *f = malloc(sizeof *f + (size_t)len * sizeof(int) + (size_t)count * sizeof(worm));
-    if (!f) abort();   /* out of host memory: nothing sensible to simulate */
+    flow *f = take_flow(n, len, count);
     f->worms = (worm *)(f + 1);
     f->route = (int *)(f->worms + count);
     f->t = t;

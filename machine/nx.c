@@ -99,6 +99,7 @@ struct machine {
     const char *labels[MAX_STATES];
     int nlabels;
     nx_msg *live;
+    nx_msg *spare;              /* freed records, for the next sends      */
     quiet_tree quiet;           /* the nodes' quiet promises              */
     sim_time send_floor_ps;     /* least time from a send call to its
                                    message's arrival: the send software   */
@@ -149,19 +150,38 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
     return m;
 }
 
-/* Unlink a message from the live list and free it with its payload. */
+/* A zeroed message record: a spare one if any (a run sends tens of
+ * thousands and holds a fraction at once), else a new one; NULL when out
+ * of memory. */
+static nx_msg *new_msg(machine *m) {
+    nx_msg *msg = m->spare;
+    if (!msg) return calloc(1, sizeof *msg);
+    m->spare = msg->next;
+    memset(msg, 0, sizeof *msg);
+    return msg;
+}
+
+/* Unlink a message from the live list, free its payload and keep the
+ * record for a later send. */
 static void free_msg(machine *m, nx_msg *msg) {
     if (msg->live_prev) msg->live_prev->live_next = msg->live_next;
     else m->live = msg->live_next;
     if (msg->live_next) msg->live_next->live_prev = msg->live_prev;
     free(msg->payload);
-    free(msg);
+    msg->payload = NULL;
+    msg->next = m->spare;
+    m->spare = msg;
 }
 
 /* Free everything (nx.h). */
 void machine_destroy(machine *m) {
     if (!m) return;
     while (m->live) free_msg(m, m->live);
+    while (m->spare) {
+        nx_msg *next = m->spare->next;
+        free(m->spare);
+        m->spare = next;
+    }
     for (int i = 0; i < m->n; i++) {
         nx_node *n = &m->nodes[i];
         for (long k = 0; k < n->nids; k++) free(n->ids[k]);
@@ -523,7 +543,7 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
         nx_cpu(n, m->cfg.nx.send_overhead + m->cfg.nx.send_byte * sim_bytes);
     catch_up(n);
 
-    nx_msg *msg = calloc(1, sizeof *msg);
+    nx_msg *msg = new_msg(m);
     if (!msg) abort();
     msg->m = m;
     msg->type = type;
