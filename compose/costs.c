@@ -69,3 +69,11 @@ void comp_charge(comp_node *cn) {
     if (total > cn->charged_mc) nx_charge_mcycles(cn->nx, total - cn->charged_mc);
     cn->charged_mc = total;
 }
+
+/* See scheme.h. */
+void comp_charge_poll(comp_node *cn) {
+    machine_mcycles k = cn->sh->mc->cost.poll;
+    cn->cnt.polls++;
+    cn->charged_mc += k;
+    if (k) nx_charge_mcycles(cn->nx, k);
+}

@@ -196,8 +196,7 @@ void comp_dpfs_node(comp_node *cn) {
                 if (d.bufs[b].n >= d.cap) ship_full(&d, b);
             d.fill_max = fullest(&d);
         }
-        cn->cnt.polls++;
-        comp_charge(cn);
+        comp_charge_poll(cn);
         if (nx_iprobe(cn->nx, NX_ANY)) {
             do take_one(&d);
             while (nx_iprobe(cn->nx, NX_ANY));

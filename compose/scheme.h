@@ -83,6 +83,11 @@ extern const char COMP_STATE_COMPOSE[];
 /* ---- costs.c ------------------------------------------------------------ */
 /* Charge the node for whatever cnt gained since the last call. */
 void comp_charge(comp_node *cn);
+/* Count one poll and charge it, for a node whose counts are all charged
+ * (just after comp_charge): the same as cnt.polls++ then comp_charge,
+ * without pricing the whole table again (a DPFS node polls after every
+ * triangle). */
+void comp_charge_poll(comp_node *cn);
 
 /* ---- regions.c ---------------------------------------------------------- */
 /* Final maps. Blocks: R bands of rows by C strips of columns (cuts at

@@ -919,16 +919,22 @@ void nx_charge_work(nx_node *n, uint64_t count, machine_mcycles cost) {
 void nx_set_state(nx_node *n, const char *label) {
     machine *m = n->m;
     int i;
+    /* callers pass the same few label constants over and over: by address
+     * first, then by text */
     for (i = 0; i < m->nlabels; i++)
-        if (m->labels[i] == label || !strcmp(m->labels[i], label)) break;
+        if (m->labels[i] == label) break;
+    if (i == m->nlabels)
+        for (i = 0; i < m->nlabels; i++)
+            if (!strcmp(m->labels[i], label)) break;
     if (i == m->nlabels) {
         if (m->nlabels == MAX_STATES)
             sim_abort(n->proc, "nx_set_state: more than %d state labels", MAX_STATES);
         m->labels[m->nlabels++] = label;
     }
-    close_state(n);
+    sim_time now = sim_clock(n->proc);
+    if (n->state >= 0) n->state_ps[n->state] += now - n->state_since;
     n->state = i;
-    n->state_since = sim_clock(n->proc);
+    n->state_since = now;
     sim_mark_state(n->proc, label);
 }
 

@@ -8,6 +8,13 @@
 size_t scene_deal(size_t ntris, int procs, int g, int node, uint32_t *out) {
     if (procs <= 0 || g <= 0 || node < 0 || node >= procs) return 0;
     size_t run = (size_t)g, stride = run * (size_t)procs, count = 0;
+    if (g == 1) {   /* the reproduction's deal, one triangle at a time */
+        for (size_t t = (size_t)node; t < ntris; t += stride) {
+            if (out) out[count] = (uint32_t)t;
+            count++;
+        }
+        return count;
+    }
     for (size_t start = run * (size_t)node; start < ntris; start += stride) {
         size_t end = ntris - start < run ? ntris : start + run;
         if (out)
