@@ -21,6 +21,11 @@
  * page that skips over a single guard page is still caught. Costs only
  * address space. */
 #define GUARD_PAGES 16
+/* Pages at the top of each stack faulted in when it is handed out: what
+ * a process touches first (its colour offset, less than a page, then its
+ * first frames). One call instead of one or two first-touch faults, which
+ * are dear where a hypervisor shadows page tables. */
+#define PREFAULT_PAGES 2
 #define ALTSTACK_BYTES (64 * 1024)
 
 _Thread_local const sim_stack *sim_stack_running;
@@ -86,7 +91,7 @@ static bool add_chunk(sim_stack_set *set)
     return true;
 }
 
-/* Hand out the next slot, its guard protected. */
+/* Hand out the next slot, its guard protected and its top faulted in. */
 bool sim_stack_take(sim_stack_set *set, sim_stack *s)
 {
     memset(s, 0, sizeof *s);
@@ -98,6 +103,13 @@ bool sim_stack_take(sim_stack_set *set, sim_stack *s)
     if (mprotect(slot, set->guard, PROT_NONE) != 0)
         return false;
     c->used++;
+#ifdef MADV_POPULATE_WRITE
+    /* best effort: an older kernel says EINVAL, and the pages fault in
+     * one by one as before */
+    size_t top = PREFAULT_PAGES * page_size();
+    if (top <= set->usable)
+        (void)madvise(slot + set->guard + set->usable - top, top, MADV_POPULATE_WRITE);
+#endif
     s->map = slot;
     s->map_size = set->guard + set->usable;
     s->lo = slot + set->guard;
