@@ -9,6 +9,7 @@
  * list, never by recursion, so chains of waiting worms cost no stack.
  */
 #include "machine/net.h"
+#include "machine/pool.h"
 
 #include <assert.h>
 #include <stdlib.h>
@@ -32,7 +33,6 @@ struct flow {
     net_transfer *t;
     uint64_t stream_bw;    /* bottleneck bandwidth, bytes/s             */
     sim_time last_release0;
-    flow *next_spare;      /* in the network's spare list               */
     int len;               /* channels in the route: hops + 2           */
     int *route;
     worm *worms;
@@ -46,8 +46,8 @@ typedef struct channel {
     net_channel_stats st;
 } channel;
 
-/* Single-packet flows are kept for reuse by route length up to this. */
-#define SPARE_LENS 128
+/* One-packet flows come from a pool per route length up to this. */
+#define POOLED_LENS 128
 
 struct net {
     sim_engine *eng;
@@ -58,7 +58,8 @@ struct net {
     bool granting;
     net_totals tot;
     uint64_t in_flight;
-    flow *spare[SPARE_LENS];   /* finished one-packet flows, by route length */
+    pool flows[POOLED_LENS];   /* one-packet flows by route length (size 0:
+                                  not used yet) */
 };
 
 static void process_grants(net *n);
@@ -77,16 +78,13 @@ net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) 
     return n;
 }
 
-/* Free everything; flows in flight are lost with their worms (the engine
- * that still holds events for them must not be run again). */
+/* Free everything: one-packet flows still in flight go with their pools,
+ * longer ones are lost with their worms (the engine that still holds
+ * events for them must not be run again). */
 void net_destroy(net *n) {
     if (!n) return;
-    for (int len = 0; len < SPARE_LENS; len++)
-        while (n->spare[len]) {
-            flow *next = n->spare[len]->next_spare;
-            free(n->spare[len]);
-            n->spare[len] = next;
-        }
+    for (int len = 0; len < POOLED_LENS; len++)
+        if (n->flows[len].size) pool_free(&n->flows[len]);
     free(n->ch);
     free(n);
 }
@@ -146,28 +144,30 @@ static void ev_injected(sim_engine *eng, void *arg, uint64_t data) {
     if (t->injected) t->injected(t, t->injected_at);
 }
 
-/* A flow of `len` channels and `count` worms: a spare one-packet flow of
- * that length if any (a run sends tens of thousands, few at once), else a
- * new one. Aborts when out of memory. */
+/* Bytes of a flow of `len` channels and `count` worms. */
+static size_t flow_bytes(int len, int count) {
+    return sizeof(flow) + (size_t)len * sizeof(int) + (size_t)count * sizeof(worm);
+}
+
+/* A flow of `len` channels and `count` worms: a one-packet flow from the
+ * pool of its length (a run sends tens of thousands, few at once), any
+ * other from malloc. Aborts when out of memory. */
 static flow *take_flow(net *n, int len, int count) {
-    if (count == 1 && len < SPARE_LENS && n->spare[len]) {
-        flow *f = n->spare[len];
-        n->spare[len] = f->next_spare;
-        return f;
+    flow *f;
+    if (count == 1 && len < POOLED_LENS) {
+        if (!n->flows[len].size) pool_init(&n->flows[len], flow_bytes(len, 1));
+        f = pool_take(&n->flows[len]);
+    } else {
+        f = malloc(flow_bytes(len, count));
     }
-    flow *f = malloc(sizeof *f + (size_t)len * sizeof(int) + (size_t)count * sizeof(worm));
     if (!f) abort();   /* out of host memory: nothing sensible to simulate */
     return f;
 }
 
-/* Keep a finished one-packet flow for reuse, free any other. */
+/* Give a finished flow back (to its pool, or to malloc). */
 static void release_flow(net *n, flow *f) {
-    if (f->t->packets == 1 && f->len < SPARE_LENS) {
-        f->next_spare = n->spare[f->len];
-        n->spare[f->len] = f;
-    } else {
-        free(f);
-    }
+    if (f->t->packets == 1 && f->len < POOLED_LENS) pool_give(&n->flows[f->len], f);
+    else free(f);
 }
 
 /* Event: the last tail reached the destination; the flow is finished. */

@@ -9,6 +9,7 @@
  * signal the node's condition.
  */
 #include "machine/nx.h"
+#include "machine/pool.h"
 #include "machine/quiet.h"
 
 #include <inttypes.h>
@@ -99,7 +100,8 @@ struct machine {
     const char *labels[MAX_STATES];
     int nlabels;
     nx_msg *live;
-    nx_msg *spare;              /* freed records, for the next sends      */
+    pool msgs;                  /* message records                        */
+    pool reqs;                  /* request records (ids)                  */
     quiet_tree quiet;           /* the nodes' quiet promises              */
     sim_time send_floor_ps;     /* least time from a send call to its
                                    message's arrival: the send software   */
@@ -123,6 +125,8 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
     m->ps_per_mc = d && 1000000000000ull % d == 0 ? 1000000000000ull / d : 0;
     m->net = net_create(eng, cfg, rows, cols);
     m->n = rows * cols;
+    pool_init(&m->msgs, sizeof(nx_msg));
+    pool_init(&m->reqs, sizeof(nx_req));
     m->nodes = m->net ? aligned_alloc(_Alignof(nx_node), (size_t)m->n * sizeof *m->nodes)
                       : NULL;
     if (m->nodes) memset(m->nodes, 0, (size_t)m->n * sizeof *m->nodes);
@@ -150,45 +154,36 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg,
     return m;
 }
 
-/* A zeroed message record: a spare one if any (a run sends tens of
- * thousands and holds a fraction at once), else a new one; NULL when out
- * of memory. */
+/* A zeroed message record from the pool (a run sends tens of thousands
+ * and holds a fraction at once); NULL when out of memory. */
 static nx_msg *new_msg(machine *m) {
-    nx_msg *msg = m->spare;
-    if (!msg) return calloc(1, sizeof *msg);
-    m->spare = msg->next;
-    memset(msg, 0, sizeof *msg);
+    nx_msg *msg = pool_take(&m->msgs);
+    if (msg) memset(msg, 0, sizeof *msg);
     return msg;
 }
 
-/* Unlink a message from the live list, free its payload and keep the
- * record for a later send. */
+/* Unlink a message from the live list, free its payload and give the
+ * record back to the pool. */
 static void free_msg(machine *m, nx_msg *msg) {
     if (msg->live_prev) msg->live_prev->live_next = msg->live_next;
     else m->live = msg->live_next;
     if (msg->live_next) msg->live_next->live_prev = msg->live_prev;
     free(msg->payload);
-    msg->payload = NULL;
-    msg->next = m->spare;
-    m->spare = msg;
+    pool_give(&m->msgs, msg);
 }
 
 /* Free everything (nx.h). */
 void machine_destroy(machine *m) {
     if (!m) return;
     while (m->live) free_msg(m, m->live);
-    while (m->spare) {
-        nx_msg *next = m->spare->next;
-        free(m->spare);
-        m->spare = next;
-    }
+    pool_free(&m->msgs);
     for (int i = 0; i < m->n; i++) {
         nx_node *n = &m->nodes[i];
-        for (long k = 0; k < n->nids; k++) free(n->ids[k]);
         free(n->ids);
         free(n->free_ids);
         free(n->take_buf);
     }
+    pool_free(&m->reqs);
     free(m->nodes);
     quiet_free(&m->quiet);
     net_destroy(m->net);
@@ -413,7 +408,7 @@ static nx_req *alloc_req(nx_node *n, long *id) {
             n->ids_cap = cap;
         }
         k = n->nids++;
-        n->ids[k] = malloc(sizeof(nx_req));
+        n->ids[k] = pool_take(&n->m->reqs);
         if (!n->ids[k]) abort();
     }
     memset(n->ids[k], 0, sizeof(nx_req));

@@ -1,0 +1,61 @@
+/* pool.c: fixed-size record pools (pool.h). */
+#include "machine/pool.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+
+/* Records per block: enough that blocks are few, few enough that a pool
+ * used for a handful of records stays small. */
+#define BLOCK_RECORDS 256
+
+struct pool_block {
+    pool_block *next;
+    /* the records follow, 16-byte aligned */
+};
+
+#define HEADER ((sizeof(pool_block) + 15) / 16 * 16)
+
+/* See pool.h. */
+void pool_init(pool *p, size_t size) {
+    p->size = (size + 15) / 16 * 16;
+    if (p->size < sizeof(void *)) p->size = sizeof(void *);
+    p->free = NULL;
+    p->blocks = NULL;
+    p->next = p->end = NULL;
+}
+
+/* See pool.h. */
+void *pool_take(pool *p) {
+    if (p->free) {
+        void *rec = p->free;
+        p->free = *(void **)rec;
+        return rec;
+    }
+    if (p->next == p->end) {
+        pool_block *b = malloc(HEADER + BLOCK_RECORDS * p->size);
+        if (!b) return NULL;
+        b->next = p->blocks;
+        p->blocks = b;
+        p->next = (char *)b + HEADER;
+        p->end = p->next + BLOCK_RECORDS * p->size;
+    }
+    void *rec = p->next;
+    p->next += p->size;
+    return rec;
+}
+
+/* See pool.h. */
+void pool_give(pool *p, void *rec) {
+    *(void **)rec = p->free;
+    p->free = rec;
+}
+
+/* See pool.h. */
+void pool_free(pool *p) {
+    while (p->blocks) {
+        pool_block *next = p->blocks->next;
+        free(p->blocks);
+        p->blocks = next;
+    }
+    pool_init(p, p->size);
+}

@@ -1,0 +1,36 @@
+/* pool.h: fixed-size records handed out from blocks and kept on a free
+ * list, all released together.
+ *
+ * The machine makes and drops a message record and a network flow for
+ * every message, tens of thousands a frame, holding a fraction at once:
+ * a pool hands them out of blocks of many (one malloc per block), takes
+ * them back in O(1), and frees the blocks in one sweep when the machine
+ * goes. Records are not zeroed.
+ */
+#ifndef MACHINE_POOL_H
+#define MACHINE_POOL_H
+
+#include <stddef.h>
+
+typedef struct pool_block pool_block;
+
+typedef struct pool {
+    size_t size;         /* bytes of a record (a multiple of 16)        */
+    void *free;          /* taken back, for reuse                      */
+    pool_block *blocks;  /* newest first                               */
+    char *next, *end;    /* the newest block's unused records          */
+} pool;
+
+/* An empty pool of records of `size` bytes (0 < size). */
+void pool_init(pool *p, size_t size);
+
+/* A record (uninitialized), or NULL when out of memory. */
+void *pool_take(pool *p);
+
+/* Give a record of this pool back. */
+void pool_give(pool *p, void *rec);
+
+/* Free every block; the pool is empty (and usable) afterwards. */
+void pool_free(pool *p);
+
+#endif
