@@ -2,7 +2,7 @@
  * use.
  *
  * A simulated frame allocates many small records (each node's region frame
- * and maps, every message, every network flow): some 30 KB per node, all
+ * and maps, every message, every network flow): some 36 KB per node, all
  * fresh memory, and each fresh page costs a page fault on first touch. On
  * a virtual machine a fault is a trap to the hypervisor, several
  * microseconds, and a 512-node frame takes thousands of them. Asking the
@@ -30,7 +30,7 @@
 
 /* Heap bytes a simulated node uses, measured on the 512-node DPFSL frames
  * of the paper's scenes (docs/compose.md, "Host performance"). */
-#define HEAP_PER_NODE ((size_t)32 * 1024)
+#define HEAP_PER_NODE ((size_t)36 * 1024)
 /* A cap: the block stays with the process until it exits. */
 #define HEAP_PREFAULT_MAX ((size_t)64 * 1024 * 1024)
 /* The x86-64 and arm64 (4 KB granule) transparent huge page. */

@@ -4,9 +4,11 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-/* Records per block: enough that blocks are few, few enough that a pool
- * used for a handful of records stays small. */
-#define BLOCK_RECORDS 256
+/* Records in a pool's first block, doubling with each block up to the
+ * most: a pool used for a handful of records stays small, one used for
+ * thousands takes few blocks. */
+#define FIRST_BLOCK_RECORDS 16
+#define MAX_BLOCK_RECORDS 256
 
 struct pool_block {
     pool_block *next;
@@ -22,6 +24,7 @@ void pool_init(pool *p, size_t size) {
     p->free = NULL;
     p->blocks = NULL;
     p->next = p->end = NULL;
+    p->block_records = 0;
 }
 
 /* See pool.h. */
@@ -32,12 +35,15 @@ void *pool_take(pool *p) {
         return rec;
     }
     if (p->next == p->end) {
-        pool_block *b = malloc(HEADER + BLOCK_RECORDS * p->size);
+        size_t n = p->block_records ? 2 * p->block_records : FIRST_BLOCK_RECORDS;
+        if (n > MAX_BLOCK_RECORDS) n = MAX_BLOCK_RECORDS;
+        pool_block *b = malloc(HEADER + n * p->size);
         if (!b) return NULL;
+        p->block_records = n;
         b->next = p->blocks;
         p->blocks = b;
         p->next = (char *)b + HEADER;
-        p->end = p->next + BLOCK_RECORDS * p->size;
+        p->end = p->next + n * p->size;
     }
     void *rec = p->next;
     p->next += p->size;

@@ -3,7 +3,8 @@
  *
  * The machine makes and drops a message record and a network flow for
  * every message, tens of thousands a frame, holding a fraction at once:
- * a pool hands them out of blocks of many (one malloc per block), takes
+ * a pool hands them out of blocks of many (16, 32, ... up to 256
+ * records; one malloc per block), takes
  * them back in O(1), and frees the blocks in one sweep when the machine
  * goes. Records are not zeroed.
  */
@@ -19,6 +20,7 @@ typedef struct pool {
     void *free;          /* taken back, for reuse                      */
     pool_block *blocks;  /* newest first                               */
     char *next, *end;    /* the newest block's unused records          */
+    size_t block_records; /* records in the newest block (0: none yet)  */
 } pool;
 
 /* An empty pool of records of `size` bytes (0 < size). */
