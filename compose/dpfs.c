@@ -185,8 +185,9 @@ void comp_dpfs_node(comp_node *cn) {
          * nodes' turns run: a node's triangles are strided through the
          * scene and the nodes interleave, which no hardware prefetcher
          * follows */
-        if (i + 1 < cn->ntris) rast_prefetch(sh->ctx, cn->tris[i + 1]);
-        if (rast_draw(sh->ctx, &cn->tris[i], 1, &t, &cn->cnt.r))
+        if (i + 1 < cn->ntris) rast_prefetch(sh->ctx, comp_tri(cn, i + 1));
+        uint32_t tri = comp_tri(cn, i);
+        if (rast_draw(sh->ctx, &tri, 1, &t, &cn->cnt.r))
             comp_fail(cn, "rasterization failed");
         comp_charge(cn);
         if (alone) continue;

@@ -41,8 +41,12 @@ void comp_render_full(comp_node *cn, const rast_regions *map, rast_pixbuf *bufs)
     cn->cnt.r.pix_cleared += (uint64_t)sh->width * sh->height;
     comp_charge(cn);
     rast_target t = {.frame = f};
-    if (rast_draw(sh->ctx, cn->tris, cn->ntris, &t, &cn->cnt.r))
-        comp_fail(cn, "rasterization failed");
+    uint32_t idx[256];   /* the node's triangles, a batch at a time */
+    for (size_t k = 0; k < cn->ntris;) {
+        size_t m = 0;
+        for (; m < sizeof idx / sizeof idx[0] && k < cn->ntris; m++, k++) idx[m] = comp_tri(cn, k);
+        if (rast_draw(sh->ctx, idx, m, &t, &cn->cnt.r)) comp_fail(cn, "rasterization failed");
+    }
     comp_charge(cn);
     if (comp_scan(f, map, -1, bufs, true)) comp_fail(cn, "out of host memory scanning");
     comp_scratch_return(cn);
@@ -151,7 +155,6 @@ static int collect(const comp_shared *sh, machine *m, comp_result *res) {
 static void shared_free(comp_shared *sh) {
     if (sh->nodes)
         for (int i = 0; i < sh->procs; i++) {
-            free(sh->nodes[i].tris);
             free(sh->nodes[i].pend);
             rast_frame_free(&sh->nodes[i].region);
         }
@@ -220,21 +223,14 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
         rc = COMP_FAILED;
         goto out;
     }
-    int g = cfg->deal > 0 ? cfg->deal : SCENE_DEAL_DEFAULT;
+    sh.deal = cfg->deal > 0 ? cfg->deal : SCENE_DEAL_DEFAULT;
     for (int i = 0; i < sh.procs; i++) {
         comp_node *cn = &sh.nodes[i];
         cn->sh = &sh;
         cn->rank = i;
         cn->row = i / sh.cols;
         cn->col = i % sh.cols;
-        cn->ntris = scene_deal(cfg->s->ntris, sh.procs, g, i, NULL);
-        cn->tris = malloc((cn->ntris ? cn->ntris : 1) * sizeof *cn->tris);
-        if (!cn->tris) {
-            snprintf(err, errlen, "out of memory dealing the triangles");
-            rc = COMP_FAILED;
-            goto out;
-        }
-        scene_deal(cfg->s->ntris, sh.procs, g, i, cn->tris);
+        cn->ntris = scene_deal(cfg->s->ntris, sh.procs, sh.deal, i, NULL);
     }
 
     sim_engine *eng = sim_create(NULL);

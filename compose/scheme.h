@@ -30,8 +30,8 @@ struct comp_scheme {
      * *final; 0, or -1 with a reason (e.g. an image too small). */
     int (*regions)(const comp_shared *sh, rast_regions *final, char *err,
                    size_t errlen);
-    /* The node program: render cn->tris, compose, leave the node's final
-     * pixels in cn->region. */
+    /* The node program: render the node's triangles (comp_tri), compose,
+     * leave the node's final pixels in cn->region. */
     void (*node)(comp_node *cn);
 };
 
@@ -43,6 +43,7 @@ struct comp_shared {
     const machine_config *mc;
     const comp_scheme *scheme;
     int rows, cols, procs, width, height;
+    int deal;                   /* the triangles' dealing granularity g     */
     comp_options opt;           /* defaults filled in                      */
     rast_regions final;         /* owner (rank) of every pixel             */
     rast_regions phase1;        /* owner's column: first-phase partner     */
@@ -66,8 +67,7 @@ typedef struct comp_pending {
 struct comp_node {
     _Alignas(64) comp_shared *sh;
     nx_node *nx;
-    uint32_t *tris;
-    size_t ntris;
+    size_t ntris;               /* dealt to it (comp_tri gives them)       */
     uint64_t charged_mc;        /* mcycles of cnt already charged          */
     int rank, row, col;
     comp_counts cnt;            /* cumulative                              */
@@ -75,6 +75,13 @@ struct comp_node {
     comp_pending *pend;         /* FIFO of sends in flight                 */
     size_t npend, pend_head, pend_cap;
 };
+
+/* The k-th triangle dealt to the node (k < ntris), as scene_deal lists
+ * them: computed, so that a node's turn loads no list (which the other
+ * nodes' turns would have pushed out of the cache). */
+static inline uint32_t comp_tri(const comp_node *cn, size_t k) {
+    return (uint32_t)scene_deal_nth(cn->sh->procs, cn->sh->deal, cn->rank, k);
+}
 
 /* State labels (static strings: nx_set_state keeps the pointer). */
 extern const char COMP_STATE_RENDER[];

@@ -83,6 +83,14 @@ void scene_free(scene *s);
  * (which may be NULL to only count) and returns how many there are. */
 size_t scene_deal(size_t ntris, int procs, int g, int node, uint32_t *out);
 
+/* The k-th of node's triangles in scene_deal's order (k below its
+ * count), computed rather than looked up: run k / g of the node, position
+ * k mod g in it. */
+static inline size_t scene_deal_nth(int procs, int g, int node, size_t k) {
+    size_t run = k / (size_t)g;
+    return (run * (size_t)procs + (size_t)node) * (size_t)g + k % (size_t)g;
+}
+
 /* Sizes, defaults and limits (docs/scenes.md). The generator bounds keep
  * the triangle list under a few hundred MB; they are checked before
  * anything is allocated. */

@@ -20,6 +20,8 @@ Test(deal, every_triangle_once_balanced_and_ordered) {
             size_t k = scene_deal(n, p, g, node, out);
             cr_assert_eq(scene_deal(n, p, g, node, NULL), k, "counting agrees");
             for (size_t i = 0; i < k; i++) {
+                cr_assert_eq(scene_deal_nth(p, g, node, i), out[i],
+                             "case %zu node %d: the %zu-th computed is not the listed", c, node, i);
                 cr_assert(out[i] < n);
                 cr_assert(i == 0 || out[i] > out[i - 1], "increasing order");
                 cr_assert_eq((out[i] / (size_t)g) % (size_t)p, (size_t)node,
