@@ -230,7 +230,9 @@ int cmd_run(int argc, char **argv) {
     comp_result res;
     rast_frame img;
     double t0 = cli_host_seconds();
-    cli_prefault_heap(rows * cols);
+    cli_prefault_heap(cli_sim_heap_bytes(rows * cols) +
+                      cli_frame_heap_bytes(cc.width ? cc.width : s.view.width,
+                                           cc.height ? cc.height : s.view.height, s.ntris));
     int rc = comp_run(&cc, &res, &img, err, sizeof err);
     double wall = cli_host_seconds() - t0;
     if (rc != COMP_OK) {

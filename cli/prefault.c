@@ -1,9 +1,10 @@
-/* prefault.c: fault in, all at once, the heap a simulated frame is about to
- * use.
+/* prefault.c: fault in, all at once, the heap a frame is about to use.
  *
  * A simulated frame allocates many small records (each node's region frame
  * and maps, every message, every network flow): some 36 KB per node, all
- * fresh memory, and each fresh page costs a page fault on first touch. On
+ * fresh memory, and each fresh page costs a page fault on first touch; a
+ * frame of either command (`run`'s gathered image, `render`'s) is another
+ * 12 bytes a pixel, and the renderer's context one a triangle. On
  * a virtual machine a fault is a trap to the hypervisor, several
  * microseconds, and a 512-node frame takes thousands of them. Asking the
  * kernel to populate the same pages in one call (MADV_POPULATE_WRITE,
@@ -35,22 +36,40 @@
 #define HEAP_PREFAULT_MAX ((size_t)64 * 1024 * 1024)
 /* The x86-64 and arm64 (4 KB granule) transparent huge page. */
 #define HUGE_PAGE_BYTES ((uintptr_t)2 * 1024 * 1024)
-/* Blocks above this come from their own mapping, not from the heap. */
+/* glibc's own limits for its sliding mmap threshold (64-bit): at least
+ * this much for a block to come from its own mapping at first, and at
+ * most this much once the threshold has followed freed blocks up. */
 #define MMAP_THRESHOLD_DEFAULT ((size_t)128 * 1024)
+#define MMAP_THRESHOLD_MAX ((size_t)32 * 1024 * 1024)
 
 /* See run_common.h. */
-void cli_prefault_heap(int procs) {
+size_t cli_sim_heap_bytes(int procs) {
+    return procs > 1 ? (size_t)procs * HEAP_PER_NODE : 0;
+}
+
+/* See run_common.h. A colour (RGBA8) and a key (64 bits) a pixel, a row
+ * index a row, a facing flag a triangle. */
+size_t cli_frame_heap_bytes(int width, int height, size_t ntris) {
+    if (width < 1 || height < 1) return 0;
+    return (size_t)width * (size_t)height * 12 + (size_t)height * 4 + ntris;
+}
+
+/* See run_common.h. */
+void cli_prefault_heap(size_t bytes) {
 #if defined(__GLIBC__) && defined(__linux__) && defined(MADV_POPULATE_WRITE)
-    if (procs < 2) return;
-    size_t bytes = (size_t)procs * HEAP_PER_NODE;
     if (bytes > HEAP_PREFAULT_MAX) bytes = HEAP_PREFAULT_MAX;
     if (bytes < 4 * MMAP_THRESHOLD_DEFAULT) return;
     /* the block must come from the heap (not its own mapping), and once
-     * freed must stay there (not be trimmed back to the system) */
-    mallopt(M_MMAP_THRESHOLD, (int)(bytes + MMAP_THRESHOLD_DEFAULT));
+     * freed must stay there (not be trimmed back to the system). Setting
+     * either threshold stops glibc from sliding them, so the mmap one is
+     * set where glibc's sliding would end: blocks up to 32 MB (frames,
+     * strips) come from the heap and are reused, from one frame of a
+     * sweep's worker to the next, as they would be otherwise. */
+    size_t mmap_threshold = bytes + MMAP_THRESHOLD_DEFAULT;
+    if (mmap_threshold < MMAP_THRESHOLD_MAX) mmap_threshold = MMAP_THRESHOLD_MAX;
+    mallopt(M_MMAP_THRESHOLD, (int)mmap_threshold);
     mallopt(M_TRIM_THRESHOLD, (int)(2 * HEAP_PREFAULT_MAX));
     char *block = malloc(bytes);
-    mallopt(M_MMAP_THRESHOLD, (int)MMAP_THRESHOLD_DEFAULT);
     if (!block) return;
     long ps = sysconf(_SC_PAGESIZE);
     uintptr_t page = ps > 0 ? (uintptr_t)ps : 4096;
@@ -67,6 +86,6 @@ void cli_prefault_heap(int procs) {
     if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_POPULATE_WRITE);
     free(block);
 #else
-    (void)procs;
+    (void)bytes;
 #endif
 }
