@@ -35,6 +35,13 @@ typedef struct dpfs {
     int a_last, b_last;     /* last messages counted                    */
     size_t fill_max;        /* records in the fullest buffer, or more   */
     uint64_t tri_floor_mc;  /* the least any triangle costs to draw     */
+    /* The quiet window: triangles [i, ahead) of the node's list can give
+     * at most ahead_pixels < ahead_room pixels together (their pixel
+     * bounds), so no buffer with ahead_room free records fills before
+     * triangle `ahead` is drawn. */
+    size_t ahead;
+    uint64_t ahead_pixels;
+    size_t ahead_room;
 } dpfs;
 
 /* Route index of a final owner, for node cn (see dpfs.route). */
@@ -133,18 +140,42 @@ static size_t fullest(const dpfs *d) {
     return m;
 }
 
+/* Triangles i, i + 1, ... that surely fill no buffer with `room` free
+ * records: extend (or, when the room shrank, restart) the window so that
+ * their pixel bounds add up to less than room; returns its end. */
+static size_t quiet_window(dpfs *d, size_t i, size_t room) {
+    const comp_node *cn = d->cn;
+    const uint16_t *bound = cn->sh->pixel_bounds;
+    if (d->ahead < i || room < d->ahead_room) {
+        d->ahead = i;
+        d->ahead_pixels = 0;
+    }
+    d->ahead_room = room;
+    while (d->ahead < cn->ntris) {
+        uint16_t b = bound[comp_tri(cn, d->ahead)];
+        if (b == UINT16_MAX || d->ahead_pixels + b >= room) break;
+        d->ahead_pixels += b;
+        d->ahead++;
+    }
+    return d->ahead;
+}
+
 /* Promise the machine the quiet that rendering triangles i.. gives: this
- * node's next send is a buffer that fills (triangle i's least cost, then
- * at least cap - fill_max appended pixels) or the first flush after the
- * last triangle (each triangle left costs at least its least drawing cost,
- * the poll and the iprobe), whichever could come first. Only the
- * machine's answer to polls depends on it, never a simulated time. */
-static void promise_quiet(const dpfs *d, size_t i) {
+ * node's next send is a buffer that fills, or the first flush after the
+ * last triangle, whichever could come first. Triangles i .. w - 1 cannot
+ * fill the fullest buffer (quiet_window), so a fill takes at least w - i +
+ * 1 triangles at their least cost, a poll and a probe between each two,
+ * and cap - fill_max appended pixels; the flush at least every triangle
+ * left, its poll and its probe. Only the machine's answer to polls
+ * depends on it, never a simulated time. */
+static void promise_quiet(dpfs *d, size_t i) {
     const machine_config *mc = d->cn->sh->mc;
-    uint64_t per_tri = d->tri_floor_mc + mc->cost.poll + mc->nx.probe;
-    uint64_t to_flush = (uint64_t)(d->cn->ntris - i) * per_tri;
+    uint64_t poll = mc->cost.poll + mc->nx.probe;
+    uint64_t to_flush = (uint64_t)(d->cn->ntris - i) * (d->tri_floor_mc + poll);
     size_t room = d->fill_max < d->cap ? d->cap - d->fill_max : 0;
-    uint64_t to_fill = d->tri_floor_mc + (uint64_t)room * mc->cost.pixel_append;
+    uint64_t sure = quiet_window(d, i, room) - i;
+    uint64_t to_fill = (sure + 1) * d->tri_floor_mc + sure * poll +
+                       (uint64_t)room * mc->cost.pixel_append;
     nx_quiet_for(d->cn->nx, to_flush < to_fill ? to_flush : to_fill);
 }
 
@@ -192,6 +223,7 @@ void comp_dpfs_node(comp_node *cn) {
         comp_charge(cn);
         if (alone) continue;
         nx_set_state(cn->nx, COMP_STATE_COMPOSE);
+        if (d.ahead > i) d.ahead_pixels -= sh->pixel_bounds[comp_tri(cn, i)];
         if (cn->cnt.r.pix_appended != before) {
             for (int b = 0; b < d.C + d.R; b++)
                 if (d.bufs[b].n >= d.cap) ship_full(&d, b);
@@ -223,4 +255,5 @@ const comp_scheme comp_scheme_dpfs = {
     .check = NULL,
     .regions = comp_map_blocks,
     .node = comp_dpfs_node,
+    .pixel_bounds = true,
 };

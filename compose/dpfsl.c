@@ -12,4 +12,5 @@ const comp_scheme comp_scheme_dpfsl = {
     .check = NULL,
     .regions = comp_map_column_bands,
     .node = comp_dpfs_node,
+    .pixel_bounds = true,
 };

@@ -163,6 +163,7 @@ static void shared_free(comp_shared *sh) {
     rast_regions_free(&sh->final);
     rast_regions_free(&sh->phase1);
     rast_regions_free(&sh->phase2);
+    free(sh->pixel_bounds);
     if (sh->ctx) rast_ctx_free((rast_ctx *)sh->ctx);
 }
 
@@ -205,6 +206,15 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
                  sh.width, sh.height);
         rc = COMP_BAD_INPUT;
         goto out;
+    }
+    if (sc->pixel_bounds) {
+        sh.pixel_bounds = malloc((cfg->s->ntris ? cfg->s->ntris : 1) * sizeof *sh.pixel_bounds);
+        if (!sh.pixel_bounds) {
+            snprintf(err, errlen, "out of memory for the pixel bounds");
+            rc = COMP_FAILED;
+            goto out;
+        }
+        rast_pixel_bounds(ctx, sh.pixel_bounds);
     }
     if (sc->regions(&sh, &sh.final, err, errlen)) {
         rc = COMP_BAD_INPUT;

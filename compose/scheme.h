@@ -33,6 +33,8 @@ struct comp_scheme {
     /* The node program: render the node's triangles (comp_tri), compose,
      * leave the node's final pixels in cn->region. */
     void (*node)(comp_node *cn);
+    /* Whether node programs read sh->pixel_bounds (computed for them). */
+    bool pixel_bounds;
 };
 
 /* What every node of a frame shares (read-only in node programs, except
@@ -53,6 +55,10 @@ struct comp_shared {
     rast_frame scratch;
     bool scratch_busy;
     comp_node *nodes;
+    /* Per scene triangle, a bound on the pixels it can produce
+     * (rast_pixel_bounds), for schemes that ask; else NULL. Host work, not
+     * simulated: what a node may use to bound how soon it could send. */
+    uint16_t *pixel_bounds;
 };
 
 /* A send in flight: its id and the node memory it holds until done. */

@@ -851,6 +851,64 @@ void rast_floor_counts(const rast_ctx *c, rast_counts *floor) {
     *floor = c->floor;
 }
 
+/* An upper bound on the pixels rast_draw can give triangle idx in any
+ * target: 0 when it is degenerate or outside the frustum (both decided on
+ * the same floats as rast_draw), every pixel when it needs clipping, else
+ * the pixel centres of its screen box widened by a margin that covers the
+ * float projection here against the double one and the fixed-point
+ * rounding there. Culling is not looked at (a bound may count a back
+ * face). */
+static inline uint32_t pixel_bound(const rast_ctx *c, size_t idx) {
+    if (c->tflags[idx] & TF_DEGENERATE) return 0;
+    v4f px, py, pz, X, Y, W;
+    load_pos(&c->s->tris[idx], &px, &py, &pz);
+    X = c->mvec[0] * px + c->mvec[1] * py + c->mvec[2] * pz + c->mvec[3];
+    Y = c->mvec[4] * px + c->mvec[5] * py + c->mvec[6] * pz + c->mvec[7];
+    W = c->mvec[8] * px + c->mvec[9] * py + c->mvec[10] * pz + c->mvec[11];
+    int oand, oor;
+    outcodes(c, X, Y, W, &oand, &oor);
+    if (oand & OC_FRUSTUM) return 0;
+    uint32_t all = (uint32_t)c->width * (uint32_t)c->height;
+    if (oor & OC_CLIP) return all;
+    /* pixel coordinates less the centre's 0.5: centre of pixel p at p */
+    const v4f hw = v4_splat(0.5f * (float)c->width), hh = v4_splat(0.5f * (float)c->height);
+    const v4f one = v4_splat(1.0f), iw = one / W;
+    v4f u = (X * iw + one) * hw - v4_splat(0.5f), v = (one - Y * iw) * hh - v4_splat(0.5f);
+    float umin = u[0], umax = u[0], vmin = v[0], vmax = v[0];
+    for (int k = 1; k < 3; k++) {
+        umin = u[k] < umin ? u[k] : umin;
+        umax = u[k] > umax ? u[k] : umax;
+        vmin = v[k] < vmin ? v[k] : vmin;
+        vmax = v[k] > vmax ? v[k] : vmax;
+    }
+    /* widened by a margin (pixels; the errors are below 0.01), then cut to
+     * the image before rounding, so the integers stay small; floor and
+     * ceiling by truncation (no libm call) */
+    const float m = 0.125f, wmax = (float)c->width, hmax = (float)c->height;
+    float a0 = umin - m, a1 = umax + m, b0 = vmin - m, b1 = vmax + m;
+    if (a1 < 0.0f || b1 < 0.0f || a0 >= wmax || b0 >= hmax) return 0;
+    a0 = a0 < 0.0f ? 0.0f : a0;
+    b0 = b0 < 0.0f ? 0.0f : b0;
+    a1 = a1 > wmax ? wmax : a1;
+    b1 = b1 > hmax ? hmax : b1;
+    int x0 = (int)a0, y0 = (int)b0;   /* ceil of a non-negative value */
+    x0 += (float)x0 < a0;
+    y0 += (float)y0 < b0;
+    int x1 = (int)a1 + 1, y1 = (int)b1 + 1;   /* floor + 1, non-negative */
+    if (x1 > c->width) x1 = c->width;
+    if (y1 > c->height) y1 = c->height;
+    if (x0 >= x1 || y0 >= y1) return 0;
+    return (uint32_t)(x1 - x0) * (uint32_t)(y1 - y0);
+}
+
+/* See rast.h. */
+void rast_pixel_bounds(const rast_ctx *c, uint16_t *bound) {
+    for (size_t i = 0; i < c->s->ntris; i++) {
+        uint32_t b = pixel_bound(c, i);
+        bound[i] = (uint16_t)(b < UINT16_MAX ? b : UINT16_MAX);
+    }
+}
+
 /* See rast.h. A scene_tri spans two cache lines at most; its flags and
  * material are small tables that stay cached. */
 void rast_prefetch(const rast_ctx *c, size_t tri) {

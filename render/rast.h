@@ -154,6 +154,15 @@ void rast_prefetch(const rast_ctx *ctx, size_t tri);
  * that must bound the cost of triangles it has not drawn yet. */
 void rast_floor_counts(const rast_ctx *ctx, rast_counts *floor);
 
+/* For every triangle of the scene, an upper bound on the pixels rast_draw
+ * can give it in any target (tested, pixels written and appended
+ * together), saturated at UINT16_MAX (read that as "any number"): 0 for
+ * a degenerate triangle or one outside the view, every pixel for one that
+ * needs clipping, else its screen box. Counts nothing. For a caller that
+ * must bound what triangles it has not drawn yet can produce. bound holds
+ * one entry a triangle of the scene. */
+void rast_pixel_bounds(const rast_ctx *ctx, uint16_t *bound);
+
 /* The colours (0..1, RGB per vertex) rast_draw's lighting gives the three
  * vertices of triangle tri, lit from its front (the side its vertex
  * normals point to) or, with back, from the other side. Counts nothing.

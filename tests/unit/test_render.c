@@ -572,24 +572,33 @@ Test(render, clipping_stays_in_bounds_and_matches_targets) {
     scene_free(&s);
 }
 
-Test(render, random_triangles_never_write_out_of_bounds) {
-    scene s;
-    hand_scene(&s, 3000, true);
-    uint64_t st = 99;
+/* 3,000 random two-sided triangles seen at 50 x 40 from a seed: mostly
+ * near the view, some huge, some behind the eye, and with slivers some
+ * tiny ones too. */
+static void random_scene(scene *s, uint64_t seed, bool slivers) {
+    hand_scene(s, 3000, true);
+    uint64_t st = seed;
     for (int i = 0; i < 3000; i++) {
         float p[3][3];
         for (int k = 0; k < 3; k++)
             for (int j = 0; j < 3; j++) {
                 st = st * 6364136223846793005ull + 1442695040888963407ull;
                 double u = (double)(st >> 11) / 9007199254740992.0;
-                /* mostly near the view, some huge, some behind the eye */
-                double scale = (i % 7 == 0) ? 1e5 : (i % 5 == 0) ? 30 : 3;
+                double scale = (i % 7 == 0)             ? 1e5
+                               : (i % 5 == 0)           ? 30
+                               : (slivers && i % 3 == 0) ? 0.05
+                                                         : 3;
                 p[k][j] = (float)((u * 2 - 1) * scale);
             }
         float n[3] = {0, 0, 1};
-        add_tri(&s, p[0], p[1], p[2], n, (uint32_t)(i & 1));
+        add_tri(s, p[0], p[1], p[2], n, (uint32_t)(i & 1));
     }
-    s.view = (scene_view){{0.3f, 0.2f, 4}, {0, 0, 0}, {0, 1, 0}, 50.0f, 0.7f, 50, 40};
+    s->view = (scene_view){{0.3f, 0.2f, 4}, {0, 0, 0}, {0, 1, 0}, 50.0f, 0.7f, 50, 40};
+}
+
+Test(render, random_triangles_never_write_out_of_bounds) {
+    scene s;
+    random_scene(&s, 99, false);
     rast_ctx *ctx = test_prepare(&s, 0, 0);
     padded full;
     padded_init(&full, 50, 40, 0, 0, 50, 40, 1);
@@ -948,6 +957,82 @@ Test(render, floor_counts_bound_every_triangle) {
     cr_assert_eq(c.verts_transformed, 0);
     rast_frame_free(&f);
     rast_ctx_free(ctx);
+    scene_free(&s);
+}
+
+/* Every triangle of s drawn alone at w x h, into the full frame and into a
+ * routed target of four strips owned by two owners: what it gives never
+ * exceeds its pixel bound. Returns the sum of the bounds (saturated ones
+ * excepted) and counts in *full those of the whole image or more. */
+static uint64_t check_pixel_bounds(const scene *s, int w, int h, uint64_t *produced,
+                                   size_t *full) {
+    rast_ctx *ctx = test_prepare(s, w, h);
+    uint16_t *bound = malloc(s->ntris * sizeof *bound);
+    cr_assert_not_null(bound);
+    rast_pixel_bounds(ctx, bound);
+    rast_frame f;
+    cr_assert_eq(rast_frame_init(&f, w, h), 0);
+    rast_regions map;
+    int cut[3] = {0, w / 3, w};
+    int32_t *own = malloc((size_t)h * 2 * sizeof *own);
+    for (int y = 0; y < h; y++) {
+        own[2 * y] = y % 2;
+        own[2 * y + 1] = 1 - y % 2;
+    }
+    cr_assert_eq(rast_regions_init(&map, w, h, 2, cut, own), 0);
+    rast_frame mine;
+    cr_assert_eq(rast_frame_init(&mine, w, h), 0);
+    rast_pixbuf bufs[2];
+    rast_pixbuf_init(&bufs[0]);
+    rast_pixbuf_init(&bufs[1]);
+    uint64_t sum = 0;
+    *produced = 0;
+    *full = 0;
+    for (uint32_t i = 0; i < s->ntris; i++) {
+        rast_counts a = {0}, b = {0};
+        rast_target whole = {.frame = &f};
+        rast_target routed = {.frame = &mine, .regions = &map, .self = 0, .bufs = bufs};
+        cr_assert_eq(rast_draw(ctx, &i, 1, &whole, &a), 0);
+        cr_assert_eq(rast_draw(ctx, &i, 1, &routed, &b), 0);
+        bufs[1].n = 0;
+        if (bound[i] >= (uint32_t)w * (uint32_t)h) (*full)++;
+        if (bound[i] == UINT16_MAX) continue;
+        cr_assert_leq(a.pix_tested, bound[i], "triangle %u: %llu pixels, bound %u", i,
+                      (unsigned long long)a.pix_tested, bound[i]);
+        cr_assert_leq(b.pix_tested + b.pix_appended, bound[i], "triangle %u routed", i);
+        sum += bound[i];
+        *produced += a.pix_tested;
+    }
+    rast_pixbuf_free(&bufs[0]);
+    rast_pixbuf_free(&bufs[1]);
+    rast_frame_free(&mine);
+    rast_regions_free(&map);
+    free(own);
+    rast_frame_free(&f);
+    free(bound);
+    rast_ctx_free(ctx);
+    return sum;
+}
+
+Test(render, pixel_bounds_hold_for_every_triangle) {
+    /* the teapot with its board, a few pixels a triangle */
+    scene s;
+    uint64_t produced;
+    size_t sat;
+    load_teapot(&s, 6, true);
+    uint64_t sum = check_pixel_bounds(&s, 96, 72, &produced, &sat);
+    cr_assert_gt(produced, 0);
+    cr_assert_lt(sum, 20 * produced + 16 * (uint64_t)s.ntris,
+                 "bounds %llu for %llu pixels: too loose to be of use",
+                 (unsigned long long)sum, (unsigned long long)produced);
+    scene_free(&s);
+    /* random triangles, two-sided: huge ones, clipped ones, ones behind
+     * the eye or off the image, slivers on the edges */
+    random_scene(&s, 7, true);
+    check_pixel_bounds(&s, 50, 40, &produced, &sat);
+    cr_assert_gt(produced, 0);
+    cr_assert_gt(sat, 0, "some triangles need clipping: every pixel is their bound");
+    cr_assert_lt(sat, s.ntris / 2);
     scene_free(&s);
 }
 
