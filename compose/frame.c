@@ -207,7 +207,7 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
         rc = COMP_BAD_INPUT;
         goto out;
     }
-    if (sc->pixel_bounds) {
+    if (sc->pixel_bounds && sh.procs > 1) {   /* alone, a node never promises */
         sh.pixel_bounds = malloc((cfg->s->ntris ? cfg->s->ntris : 1) * sizeof *sh.pixel_bounds);
         if (!sh.pixel_bounds) {
             snprintf(err, errlen, "out of memory for the pixel bounds");

@@ -56,8 +56,9 @@ struct comp_shared {
     bool scratch_busy;
     comp_node *nodes;
     /* Per scene triangle, a bound on the pixels it can produce
-     * (rast_pixel_bounds), for schemes that ask; else NULL. Host work, not
-     * simulated: what a node may use to bound how soon it could send. */
+     * (rast_pixel_bounds), for schemes that ask, on more than one node;
+     * else NULL. Host work, not simulated: what a node may use to bound
+     * how soon it could send. */
     uint16_t *pixel_bounds;
 };
 

@@ -815,7 +815,8 @@ int nx_iprobe(nx_node *n, long type) {
         sim_time safe = q > SIM_NEVER - m->send_floor_ps ? SIM_NEVER : q + m->send_floor_ps;
         if (!(m->live == NULL && sim_run_ahead(n->proc, safe))) sim_sync(n->proc);
     }
-    nx_msg *msg = find_unexpected(n, type, -1, false, false);
+    /* with no message anywhere, none is waiting here either */
+    nx_msg *msg = m->live ? find_unexpected(n, type, -1, false, false) : NULL;
     n->st.nx_cpu_ps += cost;
     if (msg) {
         sim_charge(n->proc, cost);

@@ -852,12 +852,13 @@ void rast_floor_counts(const rast_ctx *c, rast_counts *floor) {
 }
 
 /* An upper bound on the pixels rast_draw can give triangle idx in any
- * target: 0 when it is degenerate or outside the frustum (both decided on
- * the same floats as rast_draw), every pixel when it needs clipping, else
- * the pixel centres of its screen box widened by a margin that covers the
- * float projection here against the double one and the fixed-point
- * rounding there. Culling is not looked at (a bound may count a back
- * face). */
+ * target: 0 when it is degenerate or its screen box misses the image,
+ * every pixel when a vertex is nearer than the near plane (there rast_draw
+ * clips or rejects), else the pixel centres of its screen box, widened by
+ * a margin that covers the float projection here against the double one
+ * and the fixed-point rounding there. Culling, the far plane and the
+ * guard band are not looked at: clipping only ever cuts the triangle, so
+ * its pixels stay in its box. */
 static inline uint32_t pixel_bound(const rast_ctx *c, size_t idx) {
     if (c->tflags[idx] & TF_DEGENERATE) return 0;
     v4f px, py, pz, X, Y, W;
@@ -865,11 +866,8 @@ static inline uint32_t pixel_bound(const rast_ctx *c, size_t idx) {
     X = c->mvec[0] * px + c->mvec[1] * py + c->mvec[2] * pz + c->mvec[3];
     Y = c->mvec[4] * px + c->mvec[5] * py + c->mvec[6] * pz + c->mvec[7];
     W = c->mvec[8] * px + c->mvec[9] * py + c->mvec[10] * pz + c->mvec[11];
-    int oand, oor;
-    outcodes(c, X, Y, W, &oand, &oor);
-    if (oand & OC_FRUSTUM) return 0;
-    uint32_t all = (uint32_t)c->width * (uint32_t)c->height;
-    if (oor & OC_CLIP) return all;
+    if (!(W[0] >= c->nearf && W[1] >= c->nearf && W[2] >= c->nearf))
+        return (uint32_t)c->width * (uint32_t)c->height;
     /* pixel coordinates less the centre's 0.5: centre of pixel p at p */
     const v4f hw = v4_splat(0.5f * (float)c->width), hh = v4_splat(0.5f * (float)c->height);
     const v4f one = v4_splat(1.0f), iw = one / W;
