@@ -7,12 +7,12 @@
 # (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): where first-touch page faults
 # are dear (a virtual machine), they are most of `render`'s time, and this
 # second ratio is the one closer to a host where they are cheap.
-# Each time is the best of BENCH_ROUNDS (default 3) rounds, each round
+# Each time is the best of BENCH_ROUNDS (default 5) rounds, each round
 # running the four commands once, so that a slow spell of a shared host
 # hits them alike.
 set -u
 DS=${DS:-./deltasim}
-rounds=${BENCH_ROUNDS:-3}
+rounds=${BENCH_ROUNDS:-5}
 case $rounds in '' | *[!0-9]* | 0) echo "bench-sim: BENCH_ROUNDS must be 1 or more" >&2; exit 2 ;; esac
 
 . "$(dirname "$0")/timing.sh"
