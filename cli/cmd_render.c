@@ -55,13 +55,11 @@ int cmd_render(int argc, char **argv) {
     int width = 0, height = 0;
     for (int i = 1; i < argc;) {
         const char *a = argv[i];
-        int r = cli_scene_option(&o, argc, argv, &i);
-        if (r < 0) return CLI_USAGE;
-        if (r > 0) continue;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return CLI_OK;
-        } else if (!strcmp(a, "--json")) {
+        int r = cli_scene_command_option(&o, NULL, argc, argv, &i, usage);
+        if (r == CLI_ARG_BAD) return CLI_USAGE;
+        if (r == CLI_ARG_HELP) return CLI_OK;
+        if (r == CLI_ARG_TAKEN) continue;
+        if (!strcmp(a, "--json")) {
             json = true;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--png") || !strcmp(a, "--width") ||
                    !strcmp(a, "--height")) {

@@ -142,14 +142,11 @@ int cmd_run(int argc, char **argv) {
     bool json = false;
     for (int i = 1; i < argc;) {
         const char *a = argv[i];
-        int r = cli_scene_option(&so, argc, argv, &i);
-        if (r == 0) r = cli_frame_option(&fo, argc, argv, &i);
-        if (r < 0) return CLI_USAGE;
-        if (r > 0) continue;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return CLI_OK;
-        } else if (!strcmp(a, "--json")) {
+        int r = cli_scene_command_option(&so, &fo, argc, argv, &i, usage);
+        if (r == CLI_ARG_BAD) return CLI_USAGE;
+        if (r == CLI_ARG_HELP) return CLI_OK;
+        if (r == CLI_ARG_TAKEN) continue;
+        if (!strcmp(a, "--json")) {
             json = true;
         } else if (!strcmp(a, "--procs") || !strcmp(a, "--mesh") || !strcmp(a, "--scheme") ||
                    !strcmp(a, "-o") || !strcmp(a, "--png") || !strcmp(a, "--trace") ||

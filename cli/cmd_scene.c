@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/run_common.h"
 #include "cli/json.h"
 #include "scenes/nff.h"
 
@@ -82,13 +83,11 @@ int cmd_scene(int argc, char **argv) {
     const char *nff_out = NULL;
     for (int i = 1; i < argc;) {
         const char *a = argv[i];
-        int r = cli_scene_option(&o, argc, argv, &i);
-        if (r < 0) return CLI_USAGE;
-        if (r > 0) continue;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return CLI_OK;
-        } else if (!strcmp(a, "--json")) {
+        int r = cli_scene_command_option(&o, NULL, argc, argv, &i, usage);
+        if (r == CLI_ARG_BAD) return CLI_USAGE;
+        if (r == CLI_ARG_HELP) return CLI_OK;
+        if (r == CLI_ARG_TAKEN) continue;
+        if (!strcmp(a, "--json")) {
             json = true;
         } else if (!strcmp(a, "--nff-out")) {
             if (i + 1 >= argc) {

@@ -92,15 +92,12 @@ int cmd_sweep(int argc, char **argv) {
     int jobs = 2;
     for (int i = 1; i < argc;) {
         const char *a = argv[i];
-        int r = cli_scene_option(&so, argc, argv, &i);
-        if (r == 0) r = cli_frame_option(&fo, argc, argv, &i);
-        if (r < 0) return CLI_USAGE;
-        if (r > 0) continue;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return CLI_OK;
-        } else if (!strcmp(a, "--schemes") || !strcmp(a, "--procs") || !strcmp(a, "--csv") ||
-                   !strcmp(a, "--jobs")) {
+        int r = cli_scene_command_option(&so, &fo, argc, argv, &i, usage);
+        if (r == CLI_ARG_BAD) return CLI_USAGE;
+        if (r == CLI_ARG_HELP) return CLI_OK;
+        if (r == CLI_ARG_TAKEN) continue;
+        if (!strcmp(a, "--schemes") || !strcmp(a, "--procs") || !strcmp(a, "--csv") ||
+            !strcmp(a, "--jobs")) {
             if (i + 1 >= argc) {
                 cli_error("sweep: %s: expected a value", a);
                 return CLI_USAGE;

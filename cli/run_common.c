@@ -75,3 +75,18 @@ double cli_peak_rss_mb(void) {
     if (getrusage(RUSAGE_SELF, &ru)) return 0;
     return (double)ru.ru_maxrss / 1024.0;
 }
+
+/* See run_common.h. */
+int cli_scene_command_option(scene_options *so, cli_frame_opts *fo, int argc, char **argv,
+                             int *i, void (*usage)(FILE *f)) {
+    int r = cli_scene_option(so, argc, argv, i);
+    if (r == 0 && fo) r = cli_frame_option(fo, argc, argv, i);
+    if (r < 0) return CLI_ARG_BAD;
+    if (r > 0) return CLI_ARG_TAKEN;
+    const char *a = argv[*i];
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+        usage(stdout);
+        return CLI_ARG_HELP;
+    }
+    return CLI_ARG_OTHER;
+}

@@ -1,11 +1,13 @@
 /* run_common.h: what `deltasim run` and `deltasim sweep` share (and
- * `render` the image size and host clock of): the options of a simulated
+ * `render` and `scene` the head of the option loop, `render` the image
+ * size and host clock): the options of a simulated
  * frame besides the scene's (machine file, image size, scheme parameters),
  * their parsing, and the host measurements. */
 #ifndef CLI_RUN_COMMON_H
 #define CLI_RUN_COMMON_H
 
 #include <stdbool.h>
+#include <stdio.h>
 
 #include "compose/compose.h"
 #include "machine/config.h"
@@ -21,6 +23,16 @@ extern const char cli_frame_usage[];
 /* Recognize one frame option at argv[*i], as cli_scene_option does:
  * 1 (consumed, *i advanced), 0 (not one), -1 (bad value, message printed). */
 int cli_frame_option(cli_frame_opts *o, int argc, char **argv, int *i);
+
+/* The head of the option loop of every command that takes a scene: at
+ * argv[*i], a scene option, then (fo not NULL) a frame option, then -h /
+ * --help (usage printed to stdout). Returns CLI_ARG_TAKEN (go on with the
+ * next argument), CLI_ARG_OTHER (the command's own, *i unchanged),
+ * CLI_ARG_HELP (exit CLI_OK) or CLI_ARG_BAD (message printed; exit
+ * CLI_USAGE). */
+enum { CLI_ARG_OTHER = 0, CLI_ARG_TAKEN = 1, CLI_ARG_HELP = 2, CLI_ARG_BAD = -1 };
+int cli_scene_command_option(scene_options *so, cli_frame_opts *fo, int argc, char **argv,
+                             int *i, void (*usage)(FILE *f));
 
 /* Image size from the options and the scene's view (one side given keeps
  * the aspect ratio). */
