@@ -4,24 +4,16 @@
 /* Triangle t goes to node (t / g) mod procs: runs of g consecutive
  * triangles dealt round-robin. Writes node's indices in increasing order
  * to out (unless NULL) and returns their count; 0 for a bad procs, g or
- * node. */
+ * node. The count is closed-form: every full round of g x procs triangles
+ * gives the node g, and the last, partial round what is left of its run;
+ * the indices are scene_deal_nth's. */
 size_t scene_deal(size_t ntris, int procs, int g, int node, uint32_t *out) {
     if (procs <= 0 || g <= 0 || node < 0 || node >= procs) return 0;
-    size_t run = (size_t)g, stride = run * (size_t)procs, count = 0;
-    if (g == 1) {   /* the reproduction's deal, one triangle at a time */
-        for (size_t t = (size_t)node; t < ntris; t += stride) {
-            if (out) out[count] = (uint32_t)t;
-            count++;
-        }
-        return count;
-    }
-    for (size_t start = run * (size_t)node; start < ntris; start += stride) {
-        size_t end = ntris - start < run ? ntris : start + run;
-        if (out)
-            for (size_t t = start; t < end; t++) out[count + (t - start)] = (uint32_t)t;
-        count += end - start;
-        if (ntris - start <= stride) break;   /* the next run would pass the end */
-    }
+    size_t run = (size_t)g, round = run * (size_t)procs;
+    size_t rest = ntris % round, first = run * (size_t)node;
+    size_t count = ntris / round * run + (rest <= first ? 0 : rest - first < run ? rest - first : run);
+    if (out)
+        for (size_t k = 0; k < count; k++) out[k] = (uint32_t)scene_deal_nth(procs, g, node, k);
     return count;
 }
 
