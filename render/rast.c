@@ -428,6 +428,16 @@ static inline void load_pos(const scene_tri *t, v4f *px, v4f *py, v4f *pz) {
     *pz = (v4f){p[0][2], p[1][2], p[2][2], p[0][2]};
 }
 
+/* The clip-space x, y and w of a triangle's vertices (one a lane, as
+ * load_pos gives them): the one transform rast_draw and the pixel bounds
+ * both use, so that both see the same floats. */
+static inline void to_clip(const rast_ctx *c, v4f px, v4f py, v4f pz, v4f *X, v4f *Y,
+                           v4f *W) {
+    *X = c->mvec[0] * px + c->mvec[1] * py + c->mvec[2] * pz + c->mvec[3];
+    *Y = c->mvec[4] * px + c->mvec[5] * py + c->mvec[6] * pz + c->mvec[7];
+    *W = c->mvec[8] * px + c->mvec[9] * py + c->mvec[10] * pz + c->mvec[11];
+}
+
 /* The colours rast_draw gives the vertices of triangle tri (see rast.h). */
 int rast_light_tri(const rast_ctx *c, size_t tri, bool back, float rgb[3][3]) {
     if (tri >= c->s->ntris) return -1;
@@ -863,9 +873,7 @@ static inline uint32_t pixel_bound(const rast_ctx *c, size_t idx) {
     if (c->tflags[idx] & TF_DEGENERATE) return 0;
     v4f px, py, pz, X, Y, W;
     load_pos(&c->s->tris[idx], &px, &py, &pz);
-    X = c->mvec[0] * px + c->mvec[1] * py + c->mvec[2] * pz + c->mvec[3];
-    Y = c->mvec[4] * px + c->mvec[5] * py + c->mvec[6] * pz + c->mvec[7];
-    W = c->mvec[8] * px + c->mvec[9] * py + c->mvec[10] * pz + c->mvec[11];
+    to_clip(c, px, py, pz, &X, &Y, &W);
     if (!(W[0] >= c->nearf && W[1] >= c->nearf && W[2] >= c->nearf))
         return (uint32_t)c->width * (uint32_t)c->height;
     /* pixel coordinates less the centre's 0.5: centre of pixel p at p */
@@ -946,9 +954,7 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n,
         const scene_tri *st = &s->tris[idx];
         v4f px, py, pz, X, Y, W;
         load_pos(st, &px, &py, &pz);
-        X = c->mvec[0] * px + c->mvec[1] * py + c->mvec[2] * pz + c->mvec[3];
-        Y = c->mvec[4] * px + c->mvec[5] * py + c->mvec[6] * pz + c->mvec[7];
-        W = c->mvec[8] * px + c->mvec[9] * py + c->mvec[10] * pz + c->mvec[11];
+        to_clip(c, px, py, pz, &X, &Y, &W);
         int oand, oor;
         outcodes(c, X, Y, W, &oand, &oor);
         cnt->verts_transformed += 3;
