@@ -191,9 +191,8 @@ void machine_destroy(machine *m) {
 }
 
 /* Close the node's current state at its local clock. */
-static void close_state(nx_node *n) {
-    if (n->state >= 0)
-        n->state_ps[n->state] += sim_clock(n->proc) - n->state_since;
+static void close_state(nx_node *n, sim_time now) {
+    if (n->state >= 0) n->state_ps[n->state] += now - n->state_since;
 }
 
 /* A node's process: the program, then the bookkeeping of its end. */
@@ -201,7 +200,7 @@ static void node_body(sim_proc *p, void *arg) {
     nx_node *n = arg;
     (void)p;
     n->prog(n, n->arg);
-    close_state(n);
+    close_state(n, sim_clock(n->proc));
     n->state = -1;
     n->st.finish = sim_clock(n->proc);
     n->st.finished = true;
@@ -928,7 +927,7 @@ void nx_set_state(nx_node *n, const char *label) {
         m->labels[m->nlabels++] = label;
     }
     sim_time now = sim_clock(n->proc);
-    if (n->state >= 0) n->state_ps[n->state] += now - n->state_since;
+    close_state(n, now);
     n->state = i;
     n->state_since = now;
     sim_mark_state(n->proc, label);
