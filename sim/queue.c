@@ -27,6 +27,17 @@ static void *xrealloc(void *p, size_t n)
     return r;
 }
 
+/* The capacity after `cap` for an array that starts at `first` entries
+ * and doubles; exits 1 on too many pending events (32-bit indices). */
+static uint32_t grown(uint32_t cap, uint32_t first)
+{
+    if (cap >= UINT32_MAX / 2) {
+        fprintf(stderr, "deltasim: too many pending events\n");
+        exit(1);
+    }
+    return cap ? cap * 2 : first;
+}
+
 /* Initialize an empty queue. */
 void sim_queue_init(sim_queue *q)
 {
@@ -55,11 +66,7 @@ static inline void append(sim_queue *q, int b, sim_qkey k)
 {
     sim_qbucket *bk = &q->bucket[b];
     if (bk->n == bk->cap) {
-        if (bk->cap >= UINT32_MAX / 2) {
-            fprintf(stderr, "deltasim: too many pending events\n");
-            exit(1);
-        }
-        bk->cap = bk->cap ? bk->cap * 2 : 16;
+        bk->cap = grown(bk->cap, 16);
         bk->key = xrealloc(bk->key, (size_t)bk->cap * sizeof *bk->key);
     }
     if (!bk->n || k.t < bk->least)
@@ -94,11 +101,7 @@ static uint32_t slot_alloc(sim_queue *q)
         return s;
     }
     if (q->nslots == q->slot_cap) {
-        if (q->slot_cap >= UINT32_MAX / 2) {
-            fprintf(stderr, "deltasim: too many pending events\n");
-            exit(1);
-        }
-        q->slot_cap = q->slot_cap ? q->slot_cap * 2 : 256;
+        q->slot_cap = grown(q->slot_cap, 256);
         q->slots = xrealloc(q->slots, (size_t)q->slot_cap * sizeof *q->slots);
     }
     q->slots[q->nslots].gen = 0;

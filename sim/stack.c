@@ -57,6 +57,12 @@ static int chunk_slots(int k)
     return 16 << (k < 5 ? k : 5);
 }
 
+/* Bytes of one slot: the guard, then the stack. */
+static inline size_t slot_bytes(const sim_stack_set *set)
+{
+    return set->guard + set->usable;
+}
+
 /* Prepare an empty set of stacks of at least `size` usable bytes. */
 void sim_stack_set_init(sim_stack_set *set, size_t size)
 {
@@ -75,7 +81,7 @@ static bool add_chunk(sim_stack_set *set)
         return false;
     c->nslots = chunk_slots(set->nchunks);
     c->used = 0;
-    c->map_size = (size_t)c->nslots * (set->guard + set->usable);
+    c->map_size = (size_t)c->nslots * slot_bytes(set);
     void *m = mmap(NULL, c->map_size, PROT_READ | PROT_WRITE,
                    MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     if (m == MAP_FAILED) {
@@ -99,7 +105,7 @@ bool sim_stack_take(sim_stack_set *set, sim_stack *s)
     if ((!c || c->used == c->nslots) && !add_chunk(set))
         return false;
     c = set->chunks;
-    char *slot = c->map + (size_t)c->used * (set->guard + set->usable);
+    char *slot = c->map + (size_t)c->used * slot_bytes(set);
     if (mprotect(slot, set->guard, PROT_NONE) != 0)
         return false;
     c->used++;
@@ -108,10 +114,10 @@ bool sim_stack_take(sim_stack_set *set, sim_stack *s)
      * one by one as before */
     size_t top = PREFAULT_PAGES * page_size();
     if (top <= set->usable)
-        (void)madvise(slot + set->guard + set->usable - top, top, MADV_POPULATE_WRITE);
+        (void)madvise(slot + slot_bytes(set) - top, top, MADV_POPULATE_WRITE);
 #endif
     s->map = slot;
-    s->map_size = set->guard + set->usable;
+    s->map_size = slot_bytes(set);
     s->lo = slot + set->guard;
     s->size = set->usable;
     s->asked = set->asked;
@@ -140,7 +146,7 @@ void sim_stack_set_free(sim_stack_set *set)
 #if SIM_CTX_ASAN
         for (int i = 0; i < c->used; i++)
             __asan_unpoison_memory_region(
-                c->map + (size_t)i * (set->guard + set->usable) + set->guard,
+                c->map + (size_t)i * slot_bytes(set) + set->guard,
                 set->usable);
 #endif
         munmap(c->map, c->map_size);

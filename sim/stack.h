@@ -4,9 +4,10 @@
  * mapping for many, unmapped together, since a map or unmap call is dear
  * where a hypervisor shadows page tables); each slot has an inaccessible
  * guard region just below its usable part, so that running off the end
- * faults at once instead of corrupting a neighbour. A SIGSEGV handler running on an alternate signal
- * stack recognizes a fault inside the running stack's guard and names the
- * simulated process before exiting with status 1.
+ * faults at once instead of corrupting a neighbour. A SIGSEGV handler
+ * running on an alternate signal stack recognizes a fault inside the
+ * running stack's guard and names the simulated process before exiting
+ * with status 1.
  */
 #ifndef SIM_STACK_H
 #define SIM_STACK_H
