@@ -47,9 +47,7 @@ static void run_one(const cli_cell *c, int index, const machine_config *mc,
     comp_result r;
     char err[512] = "";
     cli_prefault_heap(cli_sim_heap_bytes(rows * cols) +
-                      cli_frame_heap_bytes(c->width ? c->width : c->s->view.width,
-                                           c->height ? c->height : c->s->view.height,
-                                           c->s->ntris));
+                      cli_frame_heap_bytes(c->s, c->width, c->height));
     o->status = comp_run(&cfg, &r, NULL, err, sizeof err);
     if (o->status != COMP_OK) {
         snprintf(o->note, sizeof o->note, "%.200s", err);

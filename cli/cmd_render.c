@@ -100,7 +100,7 @@ int cmd_render(int argc, char **argv) {
         scene_free(&s);
         return CLI_USAGE;
     }
-    cli_prefault_heap(cli_frame_heap_bytes(width, height, s.ntris));
+    cli_prefault_heap(cli_frame_heap_bytes(&s, width, height));
     rast_ctx *ctx = rast_prepare(&s, width, height, err, sizeof err);
     if (!ctx) {
         cli_error("%s: %s", o.source, err);

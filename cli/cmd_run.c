@@ -228,8 +228,7 @@ int cmd_run(int argc, char **argv) {
     rast_frame img;
     double t0 = cli_host_seconds();
     cli_prefault_heap(cli_sim_heap_bytes(rows * cols) +
-                      cli_frame_heap_bytes(cc.width ? cc.width : s.view.width,
-                                           cc.height ? cc.height : s.view.height, s.ntris));
+                      cli_frame_heap_bytes(&s, cc.width, cc.height));
     int rc = comp_run(&cc, &res, &img, err, sizeof err);
     double wall = cli_host_seconds() - t0;
     if (rc != COMP_OK) {

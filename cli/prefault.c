@@ -49,9 +49,11 @@ size_t cli_sim_heap_bytes(int procs) {
 
 /* See run_common.h. A colour (RGBA8) and a key (64 bits) a pixel, a row
  * index a row, a facing flag a triangle. */
-size_t cli_frame_heap_bytes(int width, int height, size_t ntris) {
+size_t cli_frame_heap_bytes(const scene *s, int width, int height) {
+    if (!width) width = s->view.width;
+    if (!height) height = s->view.height;
     if (width < 1 || height < 1) return 0;
-    return (size_t)width * (size_t)height * 12 + (size_t)height * 4 + ntris;
+    return (size_t)width * (size_t)height * 12 + (size_t)height * 4 + s->ntris;
 }
 
 /* See run_common.h. */

@@ -41,11 +41,11 @@ void cli_frame_size(const cli_frame_opts *o, const scene *s, int *w, int *h);
 /* Fault in, in one call, the next `bytes` of heap a command is about to
  * allocate (host time only; a no-op where unsupported or for less than
  * half a megabyte). What to ask for: the simulation's records for `procs`
- * nodes (none for one), and a frame of width x height with the
- * renderer's context for ntris triangles (cli/prefault.c). */
+ * nodes (none for one), and a frame of s at width x height (0: the
+ * view's) with the renderer's context for its triangles (cli/prefault.c). */
 void cli_prefault_heap(size_t bytes);
 size_t cli_sim_heap_bytes(int procs);
-size_t cli_frame_heap_bytes(int width, int height, size_t ntris);
+size_t cli_frame_heap_bytes(const scene *s, int width, int height);
 
 /* Host seconds on a monotonic clock and the peak resident set in MB. */
 double cli_host_seconds(void);
