@@ -125,7 +125,8 @@ deps:
 
 # ---------------------------------------------------------------- tests
 # 'make test' installs what is missing, then runs every suite (unit tests in
-# the default build and under ASan+UBSan, command-line tests, golden
+# the default build and under ASan+UBSan, command-line tests, the hostile
+# inputs (their extreme sizes under the ASan+UBSan program), golden
 # outputs) and closes with one line 'N passed, N failed'.
 test:
 	@$(MAKE) --no-print-directory deps
@@ -133,7 +134,8 @@ test:
 
 test-run: all $(BUILD)/unit_tests $(HELPERS)
 	@$(MAKE) --no-print-directory SAN=asan CTX=ucontext OPT=-O1 asan-build
-	@$(HELPER_ENV) bash tests/run-suite.sh $(BUILD)/unit_tests \
+	@$(HELPER_ENV) DS_SAN=build/$(notdir $(CC))O1-ucontext-asan/deltasim \
+	    bash tests/run-suite.sh $(BUILD)/unit_tests \
 	    build/$(notdir $(CC))O1-ucontext-asan/unit_tests
 
 asan-build: $(BUILD)/unit_tests $(BUILD)/deltasim

@@ -6,6 +6,7 @@
 
 #include "cli/cli.h"
 #include "experiments/experiments.h"
+#include "machine/config.h"
 
 /* The CSV, for cli_write. */
 static void csv(FILE *f, void *sw) { exp_sweep_print_csv(sw, f); }
@@ -19,8 +20,9 @@ static int lists(exp_sweep_spec *sp, char *schemes, char *procs, char *set_sweep
         return -1;
     for (int i = 0; i < np; i++) {
         long v;
-        if (cli_whole(p[i], 1, 1 << 24, &v)) {
-            cli_error("sweep: --procs item '%s': expected a whole number of 1 or more", p[i]);
+        if (cli_whole(p[i], 1, MACHINE_MAX_NODES, &v)) {
+            cli_error("sweep: --procs item '%s': expected a whole number from 1 to %d", p[i],
+                      MACHINE_MAX_NODES);
             return -1;
         }
         sp->procs[i] = (int)v;

@@ -72,14 +72,28 @@ static int parse_bytes(const char *text, uint64_t *out) {
     return 0;
 }
 
+/* bytes in the largest binary unit that keeps a whole part (512.0 KiB,
+ * 4.0 GiB), into buf. */
+static const char *human_bytes(uint64_t bytes, char *buf, size_t len) {
+    static const char *const units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    int u = 0;
+    double v = (double)bytes;
+    while (v >= 1024 && u < 6) v /= 1024, u++;
+    if (u == 0) snprintf(buf, len, "%llu bytes", (unsigned long long)bytes);
+    else snprintf(buf, len, "%.1f %s", v, units[u]);
+    return buf;
+}
+
 /* See cli.h. */
 int cli_host_check(const cli_spec *spec, const cli_host_opts *ho, uint64_t need, const char *what) {
     uint64_t limit = ho->max_bytes ? ho->max_bytes : CLI_DEFAULT_HOST_BYTES;
     if (need <= limit) return 0;
+    char need_text[32], limit_text[32];
     cli_usage_error(spec,
-                    "%s: about %.1f MiB of host memory needed (an estimate), above the limit "
-                    "of %.1f MiB: raise it with --max-host-memory",
-                    what, (double)need / (1 << 20), (double)limit / (1 << 20));
+                    "%s: about %s of host memory needed (an estimate), above the limit "
+                    "of %s: raise it with --max-host-memory",
+                    what, human_bytes(need, need_text, sizeof need_text),
+                    human_bytes(limit, limit_text, sizeof limit_text));
     return -1;
 }
 
@@ -98,8 +112,7 @@ static bool same_output(const char *a, const char *b) {
     bool ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
     if (is_stdout(a, &sa, ea) || is_stdout(b, &sb, eb))
         return is_stdout(a, &sa, ea) && is_stdout(b, &sb, eb);
-    if (ea && eb) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino && !S_ISCHR(sa.st_mode);
-    return !strcmp(a, b);
+    return io_out_same(a, b);
 }
 
 /* See cli.h. */

@@ -330,7 +330,8 @@ int exp_holdout(const exp_fit_spec *spec, const machine_config *mc, int jobs, in
  * scripts (.gp), Figures 8/9 (the scenes rendered) and Figure 6 (four
  * nodes' sub-images, observers.h). The numbers come from `table` (a
  * Table 2 CSV) or, when NULL, from a Table 2 run on mc. 0, or -1 with
- * err (a CSV that is not Table 2's names its file and line). */
+ * err; -2 when `table` cannot be read or is not Table 2's (err names its
+ * file, line and value). */
 int exp_figures(const char *outdir, const char *table, const machine_config *mc, int jobs,
                 char *err, size_t errlen);
 

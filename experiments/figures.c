@@ -72,9 +72,10 @@ static int cell_number(const char *text, double *v) {
 
 /* One CSV line (NUL-terminated, no newline) into d: a cell of Table 2,
  * given once, "yes" with its four numbers (a positive rate and frame) or
- * "no" with none. 0, or -1 with what is wrong in why. */
+ * "no" with none. 0, or -1 with what is wrong, naming the value, in why. */
 static int csv_line(char *line, fig_data *d, bool seen[][EXP_T2_NSCHEMES][EXP_PAPER_NPROCS],
-                    const char **why) {
+                    char *why, size_t whylen) {
+    static const char *const number_names[4] = {"tri_per_s", "frame_s", "render_s", "compose_s"};
     char *f[8];
     int n = 0;
     for (char *p = line; n < 8; n++) {
@@ -87,8 +88,12 @@ static int csv_line(char *line, fig_data *d, bool seen[][EXP_T2_NSCHEMES][EXP_PA
         *comma = '\0';
         p = comma + 1;
     }
-    *why = "expected scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits";
-    if (n < 8) return -1;
+    if (n < 8) {
+        snprintf(why, whylen,
+                 "%d fields, expected scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits",
+                 n);
+        return -1;
+    }
     int si = index_of(exp_t2_scenes, EXP_T2_NSCENES, f[0]);
     int ki = index_of(exp_t2_schemes, EXP_T2_NSCHEMES, f[1]);
     int pi = -1;
@@ -97,17 +102,32 @@ static int csv_line(char *line, fig_data *d, bool seen[][EXP_T2_NSCHEMES][EXP_PA
         snprintf(procs, sizeof procs, "%d", exp_paper_procs[i]);
         if (!strcmp(f[2], procs)) pi = i;
     }
-    if (si < 0 || ki < 0 || pi < 0) return *why = "not a cell of Table 2", -1;
-    if (seen[si][ki][pi]) return *why = "a cell given twice", -1;
+    if (si < 0 || ki < 0 || pi < 0) {
+        snprintf(why, whylen, "'%.40s,%.40s,%.40s': not a cell of Table 2", f[0], f[1], f[2]);
+        return -1;
+    }
+    if (seen[si][ki][pi]) {
+        snprintf(why, whylen, "%s %s P=%s: the cell given twice", f[0], f[1], f[2]);
+        return -1;
+    }
     bool fits = !strcmp(f[7], "yes");
-    if (!fits && strcmp(f[7], "no")) return *why = "fits is yes or no", -1;
+    if (!fits && strcmp(f[7], "no")) {
+        snprintf(why, whylen, "fits '%.40s': expected yes or no", f[7]);
+        return -1;
+    }
     double v[4] = {0};
     for (int k = 0; k < 4; k++) {
-        if (!fits && *f[3 + k]) return *why = "a cell that does not fit has no numbers", -1;
-        if (fits && cell_number(f[3 + k], &v[k]))
-            return *why = "a rate or time that is not a number of 0 or more", -1;
+        if (!fits && *f[3 + k]) {
+            snprintf(why, whylen, "%s '%.40s': a cell that does not fit has no numbers",
+                     number_names[k], f[3 + k]);
+            return -1;
+        }
+        if (fits && (cell_number(f[3 + k], &v[k]) || (k < 2 && v[k] <= 0))) {
+            snprintf(why, whylen, "%s '%.40s': expected a finite number %s", number_names[k],
+                     f[3 + k], k < 2 ? "above 0 (the cell fits)" : "of 0 or more");
+            return -1;
+        }
     }
-    if (fits && (v[0] <= 0 || v[1] <= 0)) return *why = "a cell that fits has a positive rate", -1;
     d->c[si][ki][pi] = (fig_cell){fits, v[1], v[2], v[3]};
     seen[si][ki][pi] = true;
     return 0;
@@ -130,11 +150,11 @@ static int from_csv(const char *path, fig_data *d, char *err, size_t errlen) {
         char *next = *end == '\r' && end[1] == '\n' ? end + 2 : *end ? end + 1 : end;
         *end = '\0';
         lineno++;
-        const char *why;
+        char why[256];
         if (lineno == 1 && strncmp(line, header, sizeof header - 1)) {
             snprintf(err, errlen, "%s:1: expected the header of `deltasim table2 --csv`", path);
             rc = -1;
-        } else if (lineno > 1 && *line && csv_line(line, d, seen, &why)) {
+        } else if (lineno > 1 && *line && csv_line(line, d, seen, why, sizeof why)) {
             snprintf(err, errlen, "%s:%d: %s", path, lineno, why);
             rc = -1;
         } else if (lineno > 1 && *line) {
@@ -180,7 +200,10 @@ static void script(FILE *f, void *arg) {
 static int write_file(const char *dir, const char *name, void (*print)(FILE *f, void *arg),
                       void *arg, char *err, size_t errlen) {
     char path[4200];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
+    if (snprintf(path, sizeof path, "%s/%s", dir, name) >= (int)sizeof path) {
+        snprintf(err, errlen, "%.64s...: a name too long", dir);
+        return -1;
+    }
     io_out o;
     if (io_out_open(&o, path, err, errlen)) return -1;
     print(o.f, arg);
@@ -327,13 +350,17 @@ static int figure6(const char *dir, const machine_config *mc, char *err, size_t 
 /* See experiments.h. */
 int exp_figures(const char *outdir, const char *table, const machine_config *mc, int jobs,
                 char *err, size_t errlen) {
+    if (strlen(outdir) > 4000) { /* every path below is outdir and a short name */
+        snprintf(err, errlen, "--outdir '%.64s...': a name too long", outdir);
+        return -2;
+    }
     if (mkdir(outdir, 0777) && errno != EEXIST) {
         snprintf(err, errlen, "%s: cannot create: %s", outdir, strerror(errno));
         return -1;
     }
     static fig_data d;
     if (table) {
-        if (from_csv(table, &d, err, errlen)) return -1;
+        if (from_csv(table, &d, err, errlen)) return -2; /* the user's input */
     } else {
         static exp_t2 t;
         if (exp_t2_run(&t, mc, jobs, err, errlen)) return -1;

@@ -193,3 +193,43 @@ void io_out_abort(io_out *o) {
     io_cleanup_pop(&o->cleanup);
     o->tmp[0] = '\0';
 }
+
+/* Where output path ends: the existing file's device and inode, or for a
+ * name not yet there its directory's with its last component. */
+typedef struct out_place {
+    dev_t dev;
+    ino_t ino;
+    bool exists, device;
+    char name[NAME_MAX + 1];
+} out_place;
+
+/* The place of path after its links; false when it cannot be found. */
+static bool place_of(const char *path, out_place *pl) {
+    char target[4096];
+    struct stat st;
+    memset(pl, 0, sizeof *pl);
+    if (follow_links(path, target, sizeof target)) return false;
+    if (stat(target, &st) == 0) {
+        *pl = (out_place){
+            .dev = st.st_dev, .ino = st.st_ino, .exists = true, .device = S_ISCHR(st.st_mode)};
+        return true;
+    }
+    char *slash = strrchr(target, '/');
+    const char *base = slash ? slash + 1 : target;
+    if (strlen(base) > NAME_MAX) return false;
+    strcpy(pl->name, base);
+    if (slash == target) slash[1] = '\0'; /* "/name": the root */
+    else if (slash) *slash = '\0';
+    if (stat(slash ? target : ".", &st)) return false;
+    pl->dev = st.st_dev;
+    pl->ino = st.st_ino;
+    return true;
+}
+
+/* See outfile.h. */
+bool io_out_same(const char *a, const char *b) {
+    out_place pa, pb;
+    if (!place_of(a, &pa) || !place_of(b, &pb)) return !strcmp(a, b);
+    return pa.exists == pb.exists && pa.dev == pb.dev && pa.ino == pb.ino && !pa.device &&
+           !strcmp(pa.name, pb.name);
+}

@@ -55,4 +55,11 @@ int io_out_commit(io_out *o, char *err, size_t errlen);
 /* Give up: close and remove the temporary; the target is untouched. */
 void io_out_abort(io_out *o);
 
+/* Whether outputs a and b would end in one file: the same existing file
+ * (a character device such as /dev/null excepted: it takes any number),
+ * or, for names not yet there, the same name in the same directory, each
+ * after its symbolic links are followed. Standard output ("-",
+ * /dev/stdout, or its file by another name) is the caller's to compare. */
+bool io_out_same(const char *a, const char *b);
+
 #endif

@@ -3,7 +3,9 @@
 #   tests/run-suite.sh UNIT_BIN [ASAN_UNIT_BIN]   all suites
 #   tests/run-suite.sh --cli-only                  command-line tests only
 # Unit tests are Criterion binaries; their synthesis line is parsed. The
-# command-line and golden suites record one line per check in $RESULTS.
+# command-line, hostile-input and golden suites record one line per check
+# in $RESULTS ($DS_SAN, when set, is the ASan+UBSan program for the
+# hostile sizes).
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
@@ -47,6 +49,7 @@ if [ "${1:-}" != "--cli-only" ]; then
     [ -n "${2:-}" ] && run_unit "unit (asan+ubsan, ucontext)" "$2"
 fi
 run_scripts "cli" tests/cli/test_*.sh
+run_scripts "hostile" tests/hostile/test_*.sh
 [ -x tests/golden/check.sh ] && run_scripts "golden" tests/golden/check.sh
 
 p=$(grep -c '^ok ' "$RESULTS"); f=$(grep -c '^FAIL ' "$RESULTS")

@@ -8,6 +8,7 @@
 #include <criterion/criterion.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -15,6 +16,7 @@
 #include <unistd.h>
 
 #include "io/gnuplot.h"
+#include "io/infile.h"
 #include "io/outfile.h"
 #include "tests/unit/scratch.h"
 
@@ -201,4 +203,105 @@ Test(io, text_reaches_gnuplot_as_data, .init = setup, .fini = teardown) {
     char want[1200];
     snprintf(want, sizeof want, "%s\nsystem(\"touch X\")\n", evil);
     cr_assert_str_eq(content(out), want);
+}
+
+Test(io, outputs_are_the_same_by_any_name, .init = setup, .fini = teardown) {
+    char a[300], link[300], dots[400], other[300];
+    test_in_scratch(a, sizeof a, "a.png");
+    test_in_scratch(link, sizeof link, "link.png");
+    test_in_scratch(other, sizeof other, "b.png");
+    snprintf(dots, sizeof dots, "%s/./../%s/a.png", test_scratch, strrchr(test_scratch, '/') + 1);
+    cr_assert_eq(symlink(a, link), 0);
+    /* neither there yet: the same name in the same directory */
+    cr_assert(io_out_same(a, link), "a dangling link to a");
+    cr_assert(io_out_same(a, dots));
+    cr_assert(!io_out_same(a, other));
+    char err[512];
+    cr_assert_eq(write_text(a, "x", err, sizeof err), 0, "%s", err);
+    cr_assert(io_out_same(link, a), "a link to an existing file");
+    cr_assert(io_out_same(dots, a));
+    cr_assert(!io_out_same(a, other));
+    cr_assert(!io_out_same("/dev/null", "/dev/null"), "a device takes any number of outputs");
+}
+
+/* path holds text, written with plain stdio. */
+static void put(const char *path, const char *text, size_t len) {
+    FILE *f = fopen(path, "wb");
+    cr_assert_not_null(f);
+    fwrite(text, 1, len, f);
+    fclose(f);
+}
+
+Test(io, a_read_is_bounded_and_lines_end_in_newlines, .init = setup, .fini = teardown) {
+    char path[300], err[512], *buf;
+    size_t len;
+    test_in_scratch(path, sizeof path, "in.txt");
+    put(path, "a\r\nb\rc\n\rd", 9);
+    cr_assert_eq(io_read_file(path, "a test file", 100, true, &buf, &len, err, sizeof err), 0, "%s",
+                 err);
+    cr_assert_str_eq(buf, "a\nb\nc\n\nd", "CRLF, CR alone and LF are each one line end");
+    cr_assert_eq(len, 8);
+    free(buf);
+    cr_assert_eq(io_read_file(path, "a test file", 9, false, &buf, &len, err, sizeof err), 0);
+    cr_assert_eq(len, 9, "binary reads keep every byte");
+    free(buf);
+    cr_assert_eq(io_read_file(path, "a test file", 8, true, &buf, &len, err, sizeof err), -1);
+    cr_assert_null(buf);
+    cr_assert(strstr(err, "larger than 8 bytes: not a test file"), "%s", err);
+    cr_assert_eq(
+        io_read_file("/dev/zero", "a test file", 1 << 16, true, &buf, &len, err, sizeof err), -1,
+        "an endless file stops at the bound");
+    cr_assert(strstr(err, "/dev/zero: larger than 65536 bytes"), "%s", err);
+    put(path, "a\0b", 3);
+    cr_assert_eq(io_read_file(path, "a test file", 100, true, &buf, &len, err, sizeof err), -1,
+                 "a NUL in a text");
+    cr_assert_eq(io_read_file(test_scratch, "a test file", 100, true, &buf, &len, err, sizeof err),
+                 -1, "a directory");
+}
+
+/* Cleanups the signal test pushes: each removes its file. */
+static void remove_file(void *path) { unlink(path); }
+
+Test(io, a_signal_runs_the_cleanups_and_ends_by_the_signal, .init = setup, .fini = teardown) {
+    static char first[300], second[300];
+    test_in_scratch(first, sizeof first, "first");
+    test_in_scratch(second, sizeof second, "second");
+    put(first, "1", 1);
+    put(second, "2", 1);
+    int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+    for (int i = 0; i < 3; i++) {
+        put(first, "1", 1);
+        put(second, "2", 1);
+        pid_t pid = fork();
+        cr_assert_geq(pid, 0);
+        if (pid == 0) {
+            static io_cleanup a, b, popped;
+            io_cleanup_push(&a, remove_file, first);
+            io_cleanup_push(&popped, remove_file, second);
+            io_cleanup_pop(&popped); /* popped: does not run */
+            io_cleanup_push(&b, remove_file, first);
+            raise(sigs[i]);
+            _exit(0); /* not reached */
+        }
+        int status;
+        cr_assert_eq(waitpid(pid, &status, 0), pid);
+        cr_assert(WIFSIGNALED(status) && WTERMSIG(status) == sigs[i], "ended by signal %d",
+                  sigs[i]);
+        cr_assert_eq(access(first, F_OK), -1, "the pushed cleanup ran");
+        cr_assert_eq(access(second, F_OK), 0, "the popped one did not");
+    }
+    /* an ignored signal stays ignored: the cleanups do not run */
+    put(first, "1", 1);
+    pid_t pid = fork();
+    if (pid == 0) {
+        signal(SIGTERM, SIG_IGN);
+        static io_cleanup a;
+        io_cleanup_push(&a, remove_file, first);
+        raise(SIGTERM);
+        _exit(7);
+    }
+    int status;
+    waitpid(pid, &status, 0);
+    cr_assert(WIFEXITED(status) && WEXITSTATUS(status) == 7, "an ignored SIGTERM ended it");
+    cr_assert_eq(access(first, F_OK), 0);
 }
