@@ -46,17 +46,21 @@
 
 /* The host memory estimate's parts: a process's own (code, libraries,
  * buffers), a node's at the most (its records, stack pages, messages:
- * direct send's P - 1 a node the most), and how many frames a run holds
- * at its peak (the gathered image, the shared scratch frame, the nodes'
- * regions, binary swap's sorted pixel lists, messages in flight, the
- * EXR's and PNG's conversions) and a serial render (its frame and the
- * outputs' conversions). Measured peaks (docs/performance.md): a run at
- * 2048 x 2048 holds 2.3 (DPFSL) to 5.6 (binary swap) frames, a render at
- * 4096 x 4096 with both outputs 3. */
-#define HOST_BASE_BYTES    ((uint64_t)32 << 20)
-#define HOST_NODE_BYTES    ((uint64_t)256 << 10)
-#define HOST_RUN_FRAMES    8
-#define HOST_RENDER_FRAMES 4
+ * direct send's P - 1 a node the most), how many frames a run holds at
+ * its peak (the gathered image, the shared scratch frame, the nodes'
+ * regions, binary swap's sorted pixel lists, the pixel messages in
+ * flight, the EXR's and PNG's conversions), in half frames as 8 + 3
+ * log2 P, and a serial render's (its frame and the outputs'
+ * conversions). DPF holds the most, and more as P grows (every node's
+ * active pixels in flight at once): measured peaks at 2048 x 2048 with
+ * both outputs are 3.7 frames on 8 nodes, 8.5 on 64 and 12 on 512, against
+ * 8.5, 13 and 17.5 here; a render at 4096 x 4096 holds 3
+ * (docs/performance.md, "Host memory"). */
+#define HOST_BASE_BYTES         ((uint64_t)32 << 20)
+#define HOST_NODE_BYTES         ((uint64_t)256 << 10)
+#define HOST_RUN_HALF_FRAMES    8
+#define HOST_RUN_HALF_PER_FOLD  3
+#define HOST_RENDER_FRAMES      4
 
 /* The scene's own bytes: its triangles, materials and lights. */
 static uint64_t scene_bytes(const scene *s) {
@@ -75,8 +79,11 @@ static uint64_t frame_bytes(const scene *s, int width, int height) {
 
 /* See experiments.h. */
 uint64_t exp_run_host_bytes(int procs, const scene *s, int width, int height) {
+    uint64_t folds = 0; /* ceil(log2 procs) */
+    while (((uint64_t)1 << folds) < (uint64_t)procs) folds++;
+    uint64_t half_frames = HOST_RUN_HALF_FRAMES + HOST_RUN_HALF_PER_FOLD * folds;
     return HOST_BASE_BYTES + scene_bytes(s) + rast_ctx_heap_bytes(s) +
-           HOST_RUN_FRAMES * frame_bytes(s, width, height) + (uint64_t)procs * HOST_NODE_BYTES;
+           half_frames * frame_bytes(s, width, height) / 2 + (uint64_t)procs * HOST_NODE_BYTES;
 }
 
 /* See experiments.h. */

@@ -1,5 +1,5 @@
 /* outfile.h: output files that never destroy what they replace and never
- * appear half-written (docs/design.md, "Output files").
+ * appear half-written (docs/robustness.md, "Output files").
  *
  * Every file deltasim writes goes through here. Content is always written
  * into a fresh temporary file first; what happens when it is complete

@@ -54,7 +54,7 @@ check sweep_no_shape_no_mesh_hint 2 'names no shape for it in \[partitions\]$' \
 # images: the largest side taken, its memory estimated before anything runs
 check width_beyond_cap 2 "--width '16385'" run $scene --procs 8 --scheme dpfsl --width 16385
 check width_beyond_int 2 "--width '2147483648'" render $scene --width 2147483648
-check run_memory_refused 2 'about 24.0 GiB of host memory needed .* limit of 4.0 GiB' \
+check run_memory_refused 2 'about 25.5 GiB of host memory needed .* limit of 4.0 GiB' \
     run $scene --procs 8 --scheme dpfsl --width 16384 --height 16384
 check run_memory_small_limit 2 'limit of 1.0 KiB' \
     run $scene --procs 8 --scheme dpfsl --max-host-memory 1K
