@@ -163,17 +163,47 @@ bench-sim: all
 	bash tests/bench/bench_sim.sh
 
 # ---------------------------------------------------------------- fuzzing
+# 'make fuzz' builds three libFuzzer targets with clang under ASan and UBSan
+# (tests/fuzz/: the NFF reader, the machine file reader with its settings,
+# the option parser with the helpers the commands use) in build/fuzz/ and
+# runs each for FUZZ_SECONDS seconds (make fuzz FUZZ_SECONDS=600 for the
+# long runs) on a fresh corpus copied from tests/fuzz/seeds/NAME/ into
+# build/fuzz/corpus/NAME/. Reproducers go to build/fuzz/artifacts/; the
+# target fails when any of the three found a crash, a leak, a UBSan report
+# or a timeout (all three are run first). One harness alone:
+# make fuzz FUZZ_TARGETS=machine.
 FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= nff machine options
+FUZZ_LIB_CFLAGS := -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+FUZZ_CFLAGS  := -std=c11 -D_GNU_SOURCE -O1 -g -Wall -Wextra -I. \
+                -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+FUZZ_RUN     := -rss_limit_mb=2048 -timeout=60 -print_final_stats=1
+# per harness: the largest input, extra libFuzzer flags (the option
+# parser's messages and help are silenced; sanitizer reports still show)
+# and objects besides the library (cli/ is not in libdeltasim.a)
+FUZZ_LEN_nff       := 65536
+FUZZ_LEN_machine   := 4096
+FUZZ_LEN_options   := 2048
+FUZZ_FLAGS_options := -close_fd_mask=3
+FUZZ_OBJ_options   := build/fuzz/cli/options.o
 fuzz:
-	@$(MAKE) --no-print-directory CC=clang OPT=-O1 \
-	    EXTRA_CFLAGS='-fsanitize=fuzzer-no-link,address' \
-	    BUILD=build/fuzz build/fuzz/libdeltasim.a
-	clang -std=c11 -D_GNU_SOURCE -O1 -g -I. $(PKG_CFLAGS) -fsanitize=fuzzer,address \
-	    tests/fuzz/fuzz_nff.c build/fuzz/libdeltasim.a $(PKG_LIBS) -o build/fuzz/fuzz_nff
-	@mkdir -p build/fuzz/corpus
-	cp tests/fixtures/*.nff build/fuzz/corpus/
-	build/fuzz/fuzz_nff -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
-	    -rss_limit_mb=2048 build/fuzz/corpus
+	@mkdir -p build/fuzz/artifacts
+	@echo '$(FUZZ_LIB_CFLAGS)' | cmp -s - build/fuzz/flags || { \
+	  find build/fuzz -name '*.o' -delete; rm -f build/fuzz/libdeltasim.a; \
+	  echo '$(FUZZ_LIB_CFLAGS)' > build/fuzz/flags; }
+	@$(MAKE) --no-print-directory CC=clang OPT=-O1 EXTRA_CFLAGS='$(FUZZ_LIB_CFLAGS)' \
+	    BUILD=build/fuzz build/fuzz/libdeltasim.a build/fuzz/cli/options.o
+	$(foreach t,$(FUZZ_TARGETS),clang $(FUZZ_CFLAGS) $(PKG_CFLAGS) tests/fuzz/fuzz_$(t).c \
+	    $(FUZZ_OBJ_$(t)) build/fuzz/libdeltasim.a $(PKG_LIBS) -o build/fuzz/fuzz_$(t) &&) true
+	@status=0; $(foreach t,$(FUZZ_TARGETS),\
+	  rm -rf build/fuzz/corpus/$(t) && mkdir -p build/fuzz/corpus/$(t) && \
+	  cp tests/fuzz/seeds/$(t)/* build/fuzz/corpus/$(t)/ && \
+	  echo "fuzz: $(t), $(FUZZ_SECONDS) s, -max_len=$(FUZZ_LEN_$(t)) $(FUZZ_FLAGS_$(t))" && \
+	  build/fuzz/fuzz_$(t) -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_LEN_$(t)) \
+	      $(FUZZ_FLAGS_$(t)) $(FUZZ_RUN) -artifact_prefix=build/fuzz/artifacts/$(t)- \
+	      build/fuzz/corpus/$(t) \
+	  || { echo "fuzz: $(t) FAILED (the reproducer is in build/fuzz/artifacts/)"; status=1; };) \
+	exit $$status
 
 # ---------------------------------------------------------------- golden outputs
 # tests/golden/README.md. golden-check reruns every case and shows what

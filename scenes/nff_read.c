@@ -323,12 +323,26 @@ static int read_polygon(reader *r, bool normals) {
     return 0;
 }
 
+/* Whether a round object's vertices (within radius of center c on every
+ * axis) stay inside SCENE_NFF_MAX_ABS, as every coordinate read does, so
+ * that its triangles written as NFF read back. 0, or -1 with a message. */
+static int round_within_bounds(reader *r, const double c[3], double radius, const char *what) {
+    for (int d = 0; d < 3; d++)
+        if (fabs(c[d]) + radius > SCENE_NFF_MAX_ABS)
+            return fail(r, r->line,
+                        "expected %s within %g of the origin on every axis, found one reaching "
+                        "%g",
+                        what, SCENE_NFF_MAX_ABS, fabs(c[d]) + radius);
+    return 0;
+}
+
 /* `s x y z r`: a tessellated sphere. */
 static int read_sphere(reader *r) {
     double v[4];
     if (numbers(r, 1, 4, 0, "s x y z radius", v)) return -1;
     if (!(v[3] > 0))
         return fail(r, r->line, "expected a positive sphere radius, found '%s'", r->tok[4]);
+    if (round_within_bounds(r, v, v[3], "a sphere")) return -1;
     if (begin_object(r, SCENE_SPHERE_TRIS)) return -1;
     if (!r->sphere) {
         r->sphere = malloc(sizeof *r->sphere);
@@ -358,6 +372,7 @@ static int read_cone(reader *r) {
         if (numbers(r, 0, 4, 0, what[k], e[k])) return -1;
         if (e[k][3] < 0)
             return fail(r, r->line, "expected a non-negative cone radius, found '%s'", r->tok[3]);
+        if (round_within_bounds(r, e[k], e[k][3], "a cone")) return -1;
     }
     if (begin_object(r, SCENE_CONE_TRIS)) return -1;
     scene *s = r->b.s;
