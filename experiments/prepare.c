@@ -56,11 +56,11 @@
  * both outputs are 3.7 frames on 8 nodes, 8.5 on 64 and 12 on 512, against
  * 8.5, 13 and 17.5 here; a render at 4096 x 4096 holds 3
  * (docs/performance.md, "Host memory"). */
-#define HOST_BASE_BYTES         ((uint64_t)32 << 20)
-#define HOST_NODE_BYTES         ((uint64_t)256 << 10)
-#define HOST_RUN_HALF_FRAMES    8
-#define HOST_RUN_HALF_PER_FOLD  3
-#define HOST_RENDER_FRAMES      4
+#define HOST_BASE_BYTES        ((uint64_t)32 << 20)
+#define HOST_NODE_BYTES        ((uint64_t)256 << 10)
+#define HOST_RUN_HALF_FRAMES   8
+#define HOST_RUN_HALF_PER_FOLD 3
+#define HOST_RENDER_FRAMES     4
 
 /* The scene's own bytes: its triangles, materials and lights. */
 static uint64_t scene_bytes(const scene *s) {
