@@ -88,3 +88,13 @@ check exchange_bytes_beyond_cap 2 "--bytes '1073741825'" net exchange --procs 8 
 check pingpong_hops_beyond_mesh 2 'the mesh has 32 columns' net pingpong --hops 99999
 check pingpong_size_beyond_cap 2 'expected sizes from 0 to 1073741824' net pingpong --sizes 0,99999999999
 check scene_size_beyond_range 2 "--size '2147483648'" scene tetra --size 2147483648 --nff-out "$TMP/x.nff"
+
+# the simulated time limit reached mid-composition (a hop of 1000 s) and
+# mid-render (a 1 Hz node) by every scheme: a report, exit 1, nothing
+# leaked (LeakSanitizer) of what the node programs own
+for s in dpf dpfl dpfs dpfsl direct bswap; do
+    check "time_limit_network_$s" 1 'time limit: the run would go past 3600 s .*8 of 8 processes unfinished' \
+        run $scene --procs 8 --scheme $s --set network.router_delay_ps=1000000000000000
+    check "time_limit_render_$s" 1 'time limit: the run would go past 3600 s' \
+        run $scene --procs 8 --scheme $s --set cpu.clock_hz=1
+done
