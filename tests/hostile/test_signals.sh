@@ -73,50 +73,33 @@ expect_match killed_many_named "$work/many.err" 'P=[0-9]+: its worker was killed
 expect_match killed_many_summary "$work/many.err" 'cells failed.*the others are written, these marked failed'
 no_temporaries killed_many_no_temporaries "$work"
 
-# 3. a signal to the parent: the workers end too, the old output stays
-for sig in TERM INT HUP; do
-    echo "old results" >"$work/keep.csv"
-    "$DS" "${sweep[@]}" --csv "$work/keep.csv" 2>"$work/keep.err" &
-    parent=$!
-    workers=$(wait_for 2 20 pgrep -P $parent)
-    kill -$sig $parent
+# 3. a signal to the parent: the workers end too, the old output stays.
+# signalled NAME SIG FILE CMD...: CMD started with workers, sent SIG once
+# they run, ends by SIG with its workers and leaves FILE as it was
+signalled() {
+    local name=$1 sig=$2 file=$3 before; shift 3
+    before=$(cksum <"$file")
+    "$@" >/dev/null 2>&1 &
+    local parent=$!
+    local workers; workers=$(wait_for 2 30 pgrep -P $parent)
+    kill -"$sig" $parent
     wait $parent 2>/dev/null
-    rc=$?
-    expect_eq "sweep_${sig}_exit" "$rc" $((128 + $(kill -l $sig)))
+    expect_eq "${name}_exit" "$?" $((128 + $(kill -l "$sig")))
     sleep 0.2
     # shellcheck disable=SC2086
-    gone "sweep_${sig}_workers_gone" $workers
-    expect_eq "sweep_${sig}_old_output" "$(cat "$work/keep.csv")" "old results"
-    no_temporaries "sweep_${sig}_no_temporaries" "$work"
+    gone "${name}_workers_gone" $workers
+    expect_eq "${name}_old_output" "$(cksum <"$file")" "$before"
+    no_temporaries "${name}_no_temporaries" "$work"
+}
+echo "old results" >"$work/keep.csv"
+for sig in TERM INT HUP; do
+    signalled "sweep_$sig" $sig "$work/keep.csv" "$DS" "${sweep[@]}" --csv "$work/keep.csv"
 done
-
 # table2 and calibrate, whose cells are the paper's
 echo "old table" >"$work/t2.csv"
-"$DS" table2 --csv "$work/t2.csv" >/dev/null 2>&1 &
-parent=$!
-workers=$(wait_for 2 30 pgrep -P $parent)
-kill -TERM $parent
-wait $parent 2>/dev/null
-expect_eq table2_term_exit "$?" 143
-sleep 0.2
-# shellcheck disable=SC2086
-gone table2_term_workers_gone $workers
-expect_eq table2_term_old_output "$(cat "$work/t2.csv")" "old table"
-no_temporaries table2_term_no_temporaries "$work"
-
+signalled table2_term TERM "$work/t2.csv" "$DS" table2 --csv "$work/t2.csv"
 cp machine/delta.ini machine/calibrate.ini "$work/"
-before=$(cksum <"$work/delta.ini")
-"$DS" calibrate --machine "$work/delta.ini" >/dev/null 2>&1 &
-parent=$!
-workers=$(wait_for 2 30 pgrep -P $parent)
-kill -INT $parent
-wait $parent 2>/dev/null
-expect_eq calibrate_int_exit "$?" 130
-sleep 0.2
-# shellcheck disable=SC2086
-gone calibrate_int_workers_gone $workers
-expect_eq calibrate_int_file_untouched "$(cksum <"$work/delta.ini")" "$before"
-no_temporaries calibrate_int_no_temporaries "$work"
+signalled calibrate_int INT "$work/delta.ini" "$DS" calibrate --machine "$work/delta.ini"
 
 # 4. a signal while large outputs are being written (a 4096 x 4096 frame
 # as OpenEXR and PNG: seconds of encoding): the old files stay
