@@ -41,6 +41,7 @@ typedef struct fig_cell {
 
 typedef struct fig_data {
     fig_cell c[EXP_T2_NSCENES][EXP_T2_NSCHEMES][EXP_PAPER_NPROCS];
+    double triangles[EXP_T2_NSCENES]; /* each scene's, to turn the paper's rates into times */
 } fig_data;
 
 /* Index of name in list, or -1. */
@@ -59,6 +60,7 @@ static void from_run(exp_t2 *t, fig_data *d) {
                 d->c[si][ki][pi] =
                     (fig_cell){c->r.fits, exp_seconds(c->r.frame_ps), exp_seconds(c->r.render_ps),
                                exp_seconds(c->r.compose_ps)};
+                if (c->r.ntris) d->triangles[si] = (double)c->r.ntris;
             }
 }
 
@@ -129,6 +131,7 @@ static int csv_line(char *line, fig_data *d, bool seen[][EXP_T2_NSCHEMES][EXP_PA
         }
     }
     d->c[si][ki][pi] = (fig_cell){fits, v[1], v[2], v[3]};
+    if (fits) d->triangles[si] = round(v[0] * v[1]); /* the rate is the count over the frame */
     seen[si][ki][pi] = true;
     return 0;
 }
@@ -175,7 +178,7 @@ static int from_csv(const char *path, fig_data *d, char *err, size_t errlen) {
 typedef struct figure {
     char base[64];
     const char *settings; /* title, axes, key */
-    char plot[1024];      /* the plot command, data named `data` */
+    char plot[2048];      /* the plot command, data named `data` */
 } figure;
 
 /* The script of figure g: by hand it writes BASE.png and BASE.svg from
@@ -223,47 +226,87 @@ static int draw(const char *dir, const figure *g, char *err, size_t errlen) {
     return io_gnuplot(script, (void *)g, outs, 2, texts, 1, g->base, err, errlen);
 }
 
-/* Figure 10's data: S(P) per scene and scheme, '?' where it does not fit. */
+/* The Okabe-Ito palette (Okabe and Ito, "Color Universal Design", 2002):
+ * told apart with every common colour-vision deficiency, and on white. */
+#define FIG_BLUE       "'#0072B2'"
+#define FIG_VERMILLION "'#D55E00'"
+#define FIG_GREEN      "'#009E73'"
+#define FIG_PURPLE     "'#CC79A7'"
+
+/* Figure 10's series: scene, scheme index in exp_t2_schemes order (DPFL,
+ * DPFSL first), title, colour and point type. */
+static const struct speedup_series {
+    int si, ki;
+    const char *title, *colour;
+    int point;
+} speedup_series[4] = {{0, 0, "Teapot DPFL", FIG_BLUE, 4},
+                       {0, 1, "Teapot DPFSL", FIG_VERMILLION, 6},
+                       {1, 0, "Tree DPFL", FIG_GREEN, 8},
+                       {1, 1, "Tree DPFSL", FIG_PURPLE, 12}};
+
+/* S(P) = Pmin T(Pmin) / T(P) of a series from its times (T[pi], 0 where
+ * the scene does not fit) into S (0 where none). */
+static void speedups(const double *T, double *S) {
+    int base = -1;
+    for (int pi = 0; pi < EXP_PAPER_NPROCS; pi++) {
+        if (base < 0 && T[pi] > 0) base = pi;
+        S[pi] = base >= 0 && T[pi] > 0 ? exp_paper_procs[base] * T[base] / T[pi] : 0;
+    }
+}
+
+/* Figure 10's data: S(P) per series, simulated and the paper's (from
+ * Table 2's rates: T = triangles / rate), '?' where a scene does not fit. */
 static void speedup_data(FILE *f, void *arg) {
     const fig_data *d = arg;
-    fprintf(f, "# relative speedup S(P) = Pmin T(Pmin) / T(P); columns: P, then\n"
-               "# teapot-dpfl teapot-dpfsl tree-dpfl tree-dpfsl (? = does not fit)\n");
-    double base_t[EXP_T2_NSCENES][2] = {{0}};
-    int base_p[EXP_T2_NSCENES][2] = {{0}};
-    for (int si = 0; si < EXP_T2_NSCENES; si++)
-        for (int ki = 0; ki < 2; ki++)
-            for (int pi = 0; pi < EXP_PAPER_NPROCS && !base_p[si][ki]; pi++)
-                if (d->c[si][ki][pi].fits) {
-                    base_p[si][ki] = exp_paper_procs[pi];
-                    base_t[si][ki] = d->c[si][ki][pi].frame_s;
-                }
+    fputs("# relative speedup S(P) = Pmin T(Pmin) / T(P), Pmin the smallest P the scene fits;\n"
+          "# columns: P, then simulated teapot-dpfl teapot-dpfsl tree-dpfl tree-dpfsl, then the\n"
+          "# paper's (Table 2) in the same order (? = does not fit)\n",
+          f);
+    double S[8][EXP_PAPER_NPROCS];
+    for (int k = 0; k < 4; k++) {
+        const struct speedup_series *q = &speedup_series[k];
+        double sim[EXP_PAPER_NPROCS], paper[EXP_PAPER_NPROCS];
+        for (int pi = 0; pi < EXP_PAPER_NPROCS; pi++) {
+            const fig_cell *c = &d->c[q->si][q->ki][pi];
+            sim[pi] = c->fits ? c->frame_s : 0;
+            double rate =
+                exp_paper_rate(exp_t2_scenes[q->si], exp_t2_schemes[q->ki], exp_paper_procs[pi]);
+            paper[pi] = rate > 0 ? 1 / rate : 0; /* times up to the count, which cancels */
+        }
+        speedups(sim, S[k]);
+        speedups(paper, S[4 + k]);
+    }
     for (int pi = 0; pi < EXP_PAPER_NPROCS; pi++) {
         fprintf(f, "%d", exp_paper_procs[pi]);
-        for (int si = 0; si < EXP_T2_NSCENES; si++)
-            for (int ki = 0; ki < 2; ki++) {
-                const fig_cell *c = &d->c[si][ki][pi];
-                if (c->fits && base_p[si][ki])
-                    fprintf(f, " %.6g", base_p[si][ki] * base_t[si][ki] / c->frame_s);
-                else fputs(" ?", f);
-            }
+        for (int k = 0; k < 8; k++) {
+            if (S[k][pi] > 0) fprintf(f, " %.6g", S[k][pi]);
+            else fputs(" ?", f);
+        }
         fputc('\n', f);
     }
 }
 
-/* Figure 10: relative speedup. 0 or -1. */
+/* Figure 10: relative speedup, the simulation's lines and the paper's
+ * points. 0 or -1. */
 static int figure10(const char *dir, const fig_data *d, char *err, size_t errlen) {
     if (write_file(dir, "fig10-speedup.dat", speedup_data, (void *)d, err, errlen)) return -1;
     figure g = {.base = "fig10-speedup",
-                .settings = "set title 'Relative speedup (simulated Delta)'\n"
+                .settings = "set title 'Relative speedup S(P) = Pmin T(Pmin) / T(P): lines the "
+                            "simulated Delta, open points the paper (Table 2)'\n"
                             "set xlabel 'processors'\nset ylabel 'relative speedup'\n"
                             "set logscale xy 2\nset xrange [6:640]\nset yrange [6:640]\n"
                             "set key top left\nset grid\n"};
-    snprintf(g.plot, sizeof g.plot,
-             "plot x title 'ideal' with lines dt 2 lc rgb 'gray40', \\\n"
-             "  data using 1:2 title 'Teapot DPFL' with linespoints pt 4, \\\n"
-             "  data using 1:3 title 'Teapot DPFSL' with linespoints pt 5, \\\n"
-             "  data using 1:4 title 'Tree DPFL' with linespoints pt 6, \\\n"
-             "  data using 1:5 title 'Tree DPFSL' with linespoints pt 7");
+    size_t at = (size_t)snprintf(g.plot, sizeof g.plot,
+                                 "plot x title 'ideal' with lines dt 2 lc rgb 'gray40'");
+    for (int k = 0; k < 4 && at < sizeof g.plot; k++) {
+        const struct speedup_series *q = &speedup_series[k];
+        at += (size_t)snprintf(g.plot + at, sizeof g.plot - at,
+                               ", \\\n  data using 1:%d title '%s' with linespoints lw 2 dt %d "
+                               "pt %d lc rgb %s, \\\n  data using 1:%d title '%s (paper)' "
+                               "with points pt %d ps 1.6 lc rgb %s",
+                               2 + k, q->title, 1 + k, q->point + 1, q->colour, 6 + k, q->title,
+                               q->point, q->colour);
+    }
     return draw(dir, &g, err, errlen);
 }
 
@@ -273,39 +316,51 @@ typedef struct breakdown_arg {
     int si;
 } breakdown_arg;
 
+/* The breakdown in milliseconds, and the paper's frame from its rate. */
 static void breakdown_data(FILE *f, void *arg) {
     const breakdown_arg *b = arg;
-    fprintf(f, "# DPFSL time breakdown of the slowest node, seconds: P render compose frame\n");
+    fputs("# DPFSL, the slowest node (the one whose frame ends last), milliseconds:\n"
+          "# P render compose frame paper-frame (the paper's: triangles / Table 2's rate)\n",
+          f);
     int ki = index_of(exp_t2_schemes, EXP_T2_NSCHEMES, "dpfsl");
     for (int pi = 0; pi < EXP_PAPER_NPROCS; pi++) {
         const fig_cell *c = &b->d->c[b->si][ki][pi];
         if (c->fits)
-            fprintf(f, "%d %.9g %.9g %.9g\n", exp_paper_procs[pi], c->render_s, c->compose_s,
-                    c->frame_s);
-        else fprintf(f, "%d ? ? ?\n", exp_paper_procs[pi]);
+            fprintf(f, "%d %.9g %.9g %.9g", exp_paper_procs[pi], 1e3 * c->render_s,
+                    1e3 * c->compose_s, 1e3 * c->frame_s);
+        else fprintf(f, "%d ? ? ?", exp_paper_procs[pi]);
+        double rate = exp_paper_rate(exp_t2_scenes[b->si], "dpfsl", exp_paper_procs[pi]);
+        if (rate > 0 && b->d->triangles[b->si] > 0)
+            fprintf(f, " %.9g\n", 1e3 * b->d->triangles[b->si] / rate);
+        else fputs(" ?\n", f);
     }
 }
 
 /* Figures 11 and 12: DPFSL's time breakdown for scene si. 0 or -1. */
 static int breakdown(const char *dir, const fig_data *d, int si, int number, char *err,
                      size_t errlen) {
-    static const char *const settings[EXP_T2_NSCENES] = {
-        "set title 'Time breakdown for the Teapot scene (DPFSL, simulated Delta)'\n"
-        "set xlabel 'processors'\nset ylabel 'seconds'\n"
-        "set logscale xy 2\nset xrange [6:640]\nset key top right\nset grid\n",
-        "set title 'Time breakdown for the Tree scene (DPFSL, simulated Delta)'\n"
-        "set xlabel 'processors'\nset ylabel 'seconds'\n"
-        "set logscale xy 2\nset xrange [6:640]\nset key top right\nset grid\n"};
-    figure g = {.settings = settings[si]};
+    static const char *const names[EXP_T2_NSCENES] = {"Teapot", "Tree"};
+    char settings[1024];
+    snprintf(settings, sizeof settings,
+             "set title \"Time breakdown of the slowest node, %s scene, DPFSL (simulated "
+             "Delta)\\nframe = that node's Render + Compose; open circles: the paper's frame "
+             "(Table 2)\"\n"
+             "set xlabel 'processors'\nset ylabel 'milliseconds'\n"
+             "set logscale x 2\nset logscale y 10\nset format y '%%g'\n"
+             "set xrange [6:640]\nset key top right\nset grid\n",
+             names[si]);
+    figure g = {.settings = settings};
     snprintf(g.base, sizeof g.base, "fig%d-%s-breakdown", number, exp_t2_scenes[si]);
     char name[96];
     snprintf(name, sizeof name, "%s.dat", g.base);
     breakdown_arg b = {d, si};
     if (write_file(dir, name, breakdown_data, &b, err, errlen)) return -1;
     snprintf(g.plot, sizeof g.plot,
-             "plot data using 1:2 title 'Render' with linespoints pt 5, \\\n"
-             "  data using 1:3 title 'Compose' with linespoints pt 7, \\\n"
-             "  data using 1:4 title 'frame' with lines dt 2 lc rgb 'gray40'");
+             "plot data using 1:2 title 'Render' with linespoints lw 2 pt 5 lc rgb " FIG_BLUE
+             ", \\\n  data using 1:3 title 'Compose' with linespoints lw 2 dt 4 pt 7 lc "
+             "rgb " FIG_VERMILLION
+             ", \\\n  data using 1:4 title 'frame' with lines lw 2 dt 2 lc rgb 'gray30', \\\n"
+             "  data using 1:5 title 'frame (paper)' with points pt 6 ps 1.6 lc rgb 'black'");
     return draw(dir, &g, err, errlen);
 }
 
