@@ -111,6 +111,7 @@ static void script(FILE *f, void *arg) {
     int w = cell * m.cols + 260, h = cell * m.rows + 140;
     if (w < 640) w = 640;
     if (h < 420) h = 420;
+    w += 120; /* room for the colour bar's labels and its title */
     fprintf(f, "set terminal pngcairo size %d,%d font 'sans,10'\n", w, h);
     fputs("set output ARG1\nset title ARG2 noenhanced\n", f);
     fputs("unset key\nunset border\nunset xtics\nunset ytics\n", f);
@@ -119,9 +120,13 @@ static void script(FILE *f, void *arg) {
     fputs("set palette defined (0 '#313695', 1 '#4575b4', 2 '#74add1', 3 '#fdae61', "
           "4 '#f46d43', 5 '#a50026')\n",
           f);
-    fprintf(f, "set cbrange [%.17g:%.17g]\n", lo, hi);
-    fputs("set format cb '%.1s%c'\n", f);
-    fputs("set colorbox vertical user origin graph 1.02, graph 0 size character 2, graph 1\n", f);
+    double unit = metric == OBS_LINKS_BYTES ? 1 : 1e3; /* busy time drawn in ms */
+    fprintf(f, "set cbrange [%.17g:%.17g]\n", lo * unit, hi * unit);
+    /* the bar in the unit the title uses: bytes with SI prefixes, or ms */
+    if (metric == OBS_LINKS_BYTES) fputs("set format cb '%.0s %cB'\nset cblabel 'wire bytes'\n", f);
+    else fputs("set format cb '%g'\nset cblabel 'busy milliseconds'\n", f);
+    fprintf(f, "set rmargin at screen %f\n", 1.0 - 200.0 / w);
+    fputs("set colorbox vertical user origin graph 1.03, graph 0 size character 2, graph 1\n", f);
     fputs("$ch << EOD\n", f);
     for (int r = 0; r < mesh_nodes(&m); r++)
         for (int k = 0; k < 4; k++) {
@@ -133,18 +138,21 @@ static void script(FILE *f, void *arg) {
             double ox = 0.12 * dy, oy = -0.12 * dx;
             double x0 = mesh_col(&m, r) + 0.24 * dx + ox, y0 = mesh_row(&m, r) + 0.24 * dy + oy;
             fprintf(f, "%f %f %f %f %.17g\n", x0, y0, 0.52 * dx, 0.52 * dy,
-                    metric_of(&l->ch[mesh_channel(r, link_ports[k])], metric));
+                    unit * metric_of(&l->ch[mesh_channel(r, link_ports[k])], metric));
         }
     fputs("EOD\n$nodes << EOD\n", f);
     for (int r = 0; r < mesh_nodes(&m); r++)
-        fprintf(f, "%d %d\n", mesh_col(&m, r), mesh_row(&m, r));
+        fprintf(f, "%d %d %d\n", mesh_col(&m, r), mesh_row(&m, r), r);
     fputs("EOD\n", f);
     double lw = cell >= 100 ? 4 : cell >= 70 ? 3 : 2;
+    /* each node's number in the free corner above and left of its square */
+    int label_pt = cell / 9 < 6 ? 6 : cell / 9 > 11 ? 11 : cell / 9;
     fprintf(f,
             "plot $nodes using 1:2 with points pt 5 ps %f lc rgb '#808080', \\\n"
             "     $ch using 1:2:3:4:5 with vectors filled head size screen 0.006,25 "
-            "lw %f lc palette\n",
-            cell / 40.0, lw);
+            "lw %f lc palette, \\\n"
+            "     $nodes using ($1 - 0.3):($2 - 0.3):3 with labels font ',%d' tc rgb '#404040'\n",
+            cell / 40.0, lw, label_pt);
 }
 
 /* See observers.h. */
@@ -153,8 +161,14 @@ int obs_links_write_png(const obs_links *l, obs_links_metric metric, const char 
     double lo, hi;
     metric_range(l, metric, &lo, &hi);
     char full[1200];
-    snprintf(full, sizeof full, "%s\n%s per channel: min %.6g, max %.6g", title,
-             metric == OBS_LINKS_BYTES ? "wire bytes" : "busy seconds", lo, hi);
+    if (metric == OBS_LINKS_BYTES)
+        snprintf(full, sizeof full,
+                 "%s\nwire bytes per channel: min %.0f, max %.0f; nodes numbered row by row", title,
+                 lo, hi);
+    else
+        snprintf(full, sizeof full,
+                 "%s\nbusy time per channel: min %.3g ms, max %.3g ms; nodes numbered row by row",
+                 title, lo * 1e3, hi * 1e3);
     heat_args ha = {l, metric};
     const char *texts[1] = {full};
     return io_gnuplot(script, &ha, &path, 1, texts, 1, "--links", err, errlen);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "observers/digits.h"
 #include "observers/observers.h"
 #include "render/image_io.h"
 
@@ -123,8 +124,12 @@ int obs_mosaic_write(const scene *s, const rast_ctx *ctx, int rows, int cols, in
             rc = -1;
             break;
         }
-        paint(&canvas, &node, bg, MARGIN + (r % cols) * (tw + GAP),
-              MARGIN + (r / cols) * (th + GAP), tw, th);
+        int ox = MARGIN + (r % cols) * (tw + GAP), oy = MARGIN + (r / cols) * (th + GAP);
+        paint(&canvas, &node, bg, ox, oy, tw, th);
+        /* the node's number in the tile's corner, as large as a sixth of
+         * the tile allows, at least one pixel a font pixel */
+        int scale = th / 42 < 1 ? 1 : th / 42 > 4 ? 4 : th / 42;
+        obs_digits_paint(&canvas, ox, oy, r, scale, 0xffffffffu, 0xff202020u);
     }
     if (!rc) {
         int gw = cols * tw + (cols - 1) * GAP, gh = rows * th + (rows - 1) * GAP;

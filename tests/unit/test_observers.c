@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "io/json.h"
+#include "observers/digits.h"
 #include "observers/observers.h"
 #include "render/image_io.h"
 #include "tests/unit/scratch.h"
@@ -749,7 +750,16 @@ Test(observers, the_mosaic_shows_the_nodes_and_the_frame, .init = setup, .fini =
         cr_expect(rgb[0] == 0x60 && rgb[1] == 0x60 && rgb[2] == 0x60, "the grey canvas");
         int gw = mesh * W + (mesh - 1) * 4, fx = 8 + gw + 24;
         int gh = mesh * H + (mesh - 1) * 4, fy = 8 + (gh - H) / 2;
-        int bad_final = 0, bad_tiles = 0, drawn = 0;
+        int bad_final = 0, bad_tiles = 0, drawn = 0, bad_labels = 0;
+        /* each tile's corner holds its node's number, on a dark box */
+        int scale = H / 42 < 1 ? 1 : H / 42 > 4 ? 4 : H / 42, label_w[4], label_h[4];
+        for (int r = 0; r < mesh * mesh; r++) {
+            obs_digits_size(r, scale, &label_w[r], &label_h[r]);
+            int ox = 8 + (r % mesh) * (W + 4), oy = 8 + (r / mesh) * (H + 4);
+            const uint8_t *corner = rgb + ((size_t)oy * w + (size_t)ox) * 3;
+            bad_labels += corner[0] != 0x20 || corner[1] != 0x20 || corner[2] != 0x20;
+        }
+        cr_expect_eq(bad_labels, 0, "%dx%d: every tile labelled", mesh, mesh);
         for (int y = 0; y < H; y++)
             for (int x = 0; x < W; x++) {
                 uint8_t want[3];
@@ -761,13 +771,16 @@ Test(observers, the_mosaic_shows_the_nodes_and_the_frame, .init = setup, .fini =
                 int found = 0, background = 0;
                 uint8_t bg[3];
                 for (int k = 0; k < 3; k++) bg[k] = byte_of(teapot.background[k]);
+                int shown = 0; /* tiles whose label does not cover (x, y) */
                 for (int r = 0; r < mesh * mesh; r++) {
+                    if (x < label_w[r] && y < label_h[r]) continue;
                     int ox = 8 + (r % mesh) * (W + 4), oy = 8 + (r / mesh) * (H + 4);
                     const uint8_t *t = rgb + ((size_t)(oy + y) * w + (size_t)(ox + x)) * 3;
                     found += !memcmp(t, want, 3);
                     background += !memcmp(t, bg, 3);
+                    shown++;
                 }
-                if (empty ? background != mesh * mesh : !found) bad_tiles++;
+                if (shown && (empty ? background != shown : !found)) bad_tiles++;
             }
         cr_expect(drawn > 0 && drawn < W * H, "%d pixels drawn", drawn);
         cr_expect_eq(bad_final, 0, "%dx%d: the frame beside the tiles", mesh, mesh);
