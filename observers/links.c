@@ -108,10 +108,10 @@ static void script(FILE *f, void *arg) {
     int cell = 2400 / (m.cols > m.rows ? m.cols : m.rows);
     if (cell > 140) cell = 140;
     if (cell < 48) cell = 48;
-    int w = cell * m.cols + 260, h = cell * m.rows + 140;
-    if (w < 640) w = 640;
+    /* the margins, and on the right the colour bar with its labels */
+    int w = cell * m.cols + 380, h = cell * m.rows + 140;
+    if (w < 760) w = 760;
     if (h < 420) h = 420;
-    w += 120; /* room for the colour bar's labels and its title */
     fprintf(f, "set terminal pngcairo size %d,%d font 'sans,10'\n", w, h);
     fputs("set output ARG1\nset title ARG2 noenhanced\n", f);
     fputs("unset key\nunset border\nunset xtics\nunset ytics\n", f);

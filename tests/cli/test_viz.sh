@@ -79,9 +79,9 @@ for scheme in dpfl dpfsl; do
 
     # Pictures: the sizes of their layouts; the mosaic's
     # (margin 8, gap 4, separation 24: 8 + 4*64 + 3*4 + 24 + 64 + 8 wide).
-    # timeline: 1200 x (160 + 10 a node); heat map: 140 px a node + 260 x 140
+    # timeline: 1200 x (160 + 10 a node); heat map: 140 px a node + 380 x 140 (the colour bar)
     expect_eq "viz_png_tl_$scheme" "$("$CHECK" png "$TMP/$scheme-tl.png")" "1200 240"
-    expect_eq "viz_png_links_$scheme" "$("$CHECK" png "$TMP/$scheme-links.png")" "820 420"
+    expect_eq "viz_png_links_$scheme" "$("$CHECK" png "$TMP/$scheme-links.png")" "940 420"
     expect_eq "viz_mosaic_size_$scheme" "$("$CHECK" png "$TMP/$scheme-mosaic.png")" "372 148"
 done
 
