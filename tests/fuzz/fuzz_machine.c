@@ -65,8 +65,7 @@ static void check_machine(machine_config *cfg) {
     if (cfg->mesh.rows < 1 || cfg->mesh.rows > 1000000) abort();
     if (cfg->mesh.cols < 1 || cfg->mesh.cols > 1000000) abort();
     if (cfg->cpu.clock_hz == 0) abort();
-    if (cfg->mem.node_bytes == 0 || cfg->mem.triangle_bytes == 0 ||
-        cfg->mem.frame_pixel_bytes == 0)
+    if (cfg->mem.node_bytes == 0 || cfg->mem.triangle_bytes == 0 || cfg->mem.frame_pixel_bytes == 0)
         abort();
     if (cfg->mem.reserve_bytes + cfg->mem.program_bytes >= cfg->mem.node_bytes) abort();
     if (cfg->net.router_delay_ps <= 0 || cfg->net.channel_bandwidth == 0 ||
@@ -79,8 +78,7 @@ static void check_machine(machine_config *cfg) {
         if (s->rows < 1 || s->cols < 1 || (int64_t)s->rows * s->cols != s->procs) abort();
         if (s->rows > cfg->mesh.rows || s->cols > cfg->mesh.cols) abort();
         int r, c;
-        if (!machine_default_shape(cfg, s->procs, &r, &c) || r != s->rows || c != s->cols)
-            abort();
+        if (!machine_default_shape(cfg, s->procs, &r, &c) || r != s->rows || c != s->cols) abort();
         char err[512];
         if (machine_choose_shape(cfg, s->procs, NULL, &r, &c, err, sizeof err)) abort();
     }

@@ -44,7 +44,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 #define MAX_WORDS 160 /* enough to give a list option more than CLI_MAX_LIST times */
 
-static machine_config delta; /* machine/delta.ini, loaded once       */
+static machine_config delta;        /* machine/delta.ini, loaded once       */
 static const char *buf_lo, *buf_hi; /* the current input's words     */
 
 /* Find and load machine/delta.ini; abort (at start, not on an input)
@@ -69,8 +69,9 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
     (void)argv;
     char err[4096];
     if (!path[0] || machine_config_load(path, &delta, err, sizeof err)) {
-        fprintf(stderr, "fuzz_options: cannot load machine/delta.ini (%s); run from the "
-                        "repository or set DELTASIM_MACHINE\n",
+        fprintf(stderr,
+                "fuzz_options: cannot load machine/delta.ini (%s); run from the "
+                "repository or set DELTASIM_MACHINE\n",
                 path[0] ? err : "not found");
         abort();
     }
@@ -215,13 +216,10 @@ static void parse(bool with_word, int argc, char **argv) {
     const cli_opt frame_opts[] = {CLI_FRAME_OPTS(&fo), CLI_END};
     const cli_opt machine_opts[] = {CLI_MACHINE_OPTS(&mo), CLI_END};
     const cli_opt host_opts[] = {CLI_HOST_OPTS(&ho), CLI_END};
-    const cli_group groups[] = {{"fuzz", own},
-                                {"observer", watch},
-                                {"scene", scene_opts},
-                                {"frame", frame_opts},
-                                {"machine", machine_opts},
-                                {"host", host_opts},
-                                {NULL, NULL}};
+    const cli_group groups[] = {
+        {"fuzz", own},         {"observer", watch},       {"scene", scene_opts},
+        {"frame", frame_opts}, {"machine", machine_opts}, {"host", host_opts},
+        {NULL, NULL}};
     const cli_spec spec = {"fuzz", with_word ? "SCENE" : NULL, with_word ? &so.source : NULL,
                            "the fuzz target's command", groups};
 
@@ -272,8 +270,8 @@ static void parse(bool with_word, int argc, char **argv) {
     if (co.no_run_ahead != fo.no_run_ahead) abort();
 
     /* the host's memory limit against a few needs */
-    static const uint64_t needs[] = {0, 1, (uint64_t)1 << 30, CLI_DEFAULT_HOST_BYTES,
-                                     CLI_DEFAULT_HOST_BYTES + 1, UINT64_MAX};
+    static const uint64_t needs[] = {
+        0, 1, (uint64_t)1 << 30, CLI_DEFAULT_HOST_BYTES, CLI_DEFAULT_HOST_BYTES + 1, UINT64_MAX};
     for (size_t i = 0; i < sizeof needs / sizeof needs[0]; i++) {
         int hc = cli_host_check(&spec, &ho, needs[i], "the frame");
         uint64_t limit = ho.max_bytes ? ho.max_bytes : CLI_DEFAULT_HOST_BYTES;
