@@ -91,8 +91,8 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* The scene options (--size, --board, --ground, --two-sided, --deal). */
 /* clang-format off */
 #define CLI_SCENE_OPTS(so)                                                                     \
-    {"--size", "N", "SPD's size factor (its -s N); default the paper's: teapot 50, tree 10, "  \
-     "tetra 9", CLI_INT, &(so)->size, 1, 1000000},                                             \
+    {"--size", "N", "SPD's size factor (its -s N); defaults: teapot 50, tree 10 (the paper's), " \
+     "tetra 9, mount 8, balls 3, gears 8", CLI_INT, &(so)->size, 1, 1000000},                   \
     {"--board", NULL, "add the teapot's checkerboard (not in the paper's 160K triangles)",      \
      CLI_FLAG, &(so)->board, 0, 0},                                                            \
     {"--ground", "on|off", "the tree's ground square (default off: the paper's 426K)",         \

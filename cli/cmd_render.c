@@ -72,9 +72,10 @@ int cmd_render(int argc, char **argv) {
     const cli_opt host_opts[] = {CLI_HOST_OPTS(&ho), CLI_END};
     const cli_group groups[] = {
         {"render", own}, {"scene", scene_opts}, {"host", host_opts}, {NULL, NULL}};
-    const cli_spec spec = {"render", "SCENE", &so.source,
-                           "one serial frame of SCENE (teapot, tree, tetra or an .nff file)",
-                           groups};
+    const cli_spec spec = {
+        "render", "SCENE", &so.source,
+        "one serial frame of SCENE (teapot, tree, tetra, mount, balls, gears or an .nff file)",
+        groups};
     int p = cli_parse(&spec, argc, argv);
     if (p) return p > 0 ? CLI_OK : CLI_USAGE;
     if (!so.source) return cli_usage_error(&spec, "expected a SCENE");

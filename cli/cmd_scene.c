@@ -70,9 +70,10 @@ int cmd_scene(int argc, char **argv) {
         CLI_END};
     const cli_opt scene_opts[] = {CLI_SCENE_OPTS(&so), CLI_END};
     const cli_group groups[] = {{"scene", own}, {"scene shape", scene_opts}, {NULL, NULL}};
-    const cli_spec spec = {"scene", "SCENE", &so.source,
-                           "a scene's statistics (SCENE: teapot, tree, tetra or an .nff file)",
-                           groups};
+    const cli_spec spec = {
+        "scene", "SCENE", &so.source,
+        "a scene's statistics (SCENE: teapot, tree, tetra, mount, balls, gears or an .nff file)",
+        groups};
     int p = cli_parse(&spec, argc, argv);
     if (p) return p > 0 ? CLI_OK : CLI_USAGE;
     if (!so.source) return cli_usage_error(&spec, "expected a SCENE");

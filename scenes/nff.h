@@ -3,8 +3,10 @@
  * The reader accepts the SPD dialect (docs/scenes.md): v (from, at, up,
  * angle, hither, resolution, in that order, before any object), b, l, f,
  * c, s, p, pp and # comments, one directive a line. Spheres and cones are
- * tessellated as the tree generator does; polygons of more than 3 vertices
- * become triangle fans. Errors read "FILE:LINE: what was expected".
+ * tessellated as the tree generator does; polygons are cut into triangles
+ * (scenes/polygon.h: the fan when convex, ear clipping otherwise) and a
+ * polygon that is not simple is an error. Errors read "FILE:LINE: what
+ * was expected".
  */
 #ifndef SCENE_NFF_H
 #define SCENE_NFF_H

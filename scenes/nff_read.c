@@ -304,22 +304,18 @@ static int read_polygon(reader *r, bool normals) {
             for (int d = 0; d < 3; d++) r->polyn[i][d] = v[3 + d] * k;
         }
     }
-    if (!normals) {
-        if (scene_build_polygon(&r->b, (const double(*)[3])r->poly, count))
-            return fail(r, pline, "out of memory");
-    } else {
-        for (size_t i = 1; i + 1 < count; i++) {
-            scene_tri *t = scene_build_tri(&r->b);
-            if (!t) return fail(r, pline, "out of memory");
-            size_t idx[3] = {0, i, i + 1};
-            for (int m = 0; m < 3; m++)
-                for (int d = 0; d < 3; d++) {
-                    t->p[m][d] = (float)r->poly[idx[m]][d];
-                    t->n[m][d] = (float)r->polyn[idx[m]][d];
-                }
-        }
-    }
-    set_material(r, count - 2);
+    /* p and pp alike: ear clipped when concave, each vertex keeping its
+     * own normal in pp; a polygon that is not simple stops the read. */
+    size_t before = r->b.s->ntris;
+    char why[160];
+    int rc = scene_build_polygon_normals(&r->b, (const double(*)[3])r->poly,
+                                         normals ? (const double(*)[3])r->polyn : NULL, count, why,
+                                         sizeof why);
+    if (rc == -2)
+        return fail(r, pline, "expected a simple polygon with an area after '%s %zu', found %s",
+                    key, count, why);
+    if (rc) return fail(r, pline, "out of memory");
+    set_material(r, r->b.s->ntris - before);
     return 0;
 }
 

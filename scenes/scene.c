@@ -2,9 +2,13 @@
  * checks, and the small queries on a loaded scene. */
 #include "scenes/scene.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "scenes/balls.h"
+#include "scenes/gears.h"
+#include "scenes/mount.h"
 #include "scenes/nff.h"
 #include "scenes/scene_build.h"
 #include "scenes/teapot.h"
@@ -36,6 +40,21 @@ static int tetra_build(scene_builder *b, int size, const scene_options *o) {
     (void)o;
     return scene_tetra_build(b, size);
 }
+/* Build SPD's fractal mountain (only --size). */
+static int mount_build(scene_builder *b, int size, const scene_options *o) {
+    (void)o;
+    return scene_mount_build(b, size);
+}
+/* Build SPD's sphereflake (only --size: SPD always writes its ground). */
+static int balls_build(scene_builder *b, int size, const scene_options *o) {
+    (void)o;
+    return scene_balls_build(b, size);
+}
+/* Build SPD's gears (only --size). */
+static int gears_build(scene_builder *b, int size, const scene_options *o) {
+    (void)o;
+    return scene_gears_build(b, size);
+}
 /* Build the teapot with its optional board. */
 static int teapot_build(scene_builder *b, int size, const scene_options *o) {
     return scene_teapot_build(b, size, o->board);
@@ -55,13 +74,28 @@ static const struct generator {
     {"teapot", 1, SCENE_TEAPOT_DEFAULT_SIZE, SCENE_TEAPOT_MAX_SIZE, true, false, teapot_build},
     {"tree", 1, SCENE_TREE_DEFAULT_SIZE, SCENE_TREE_MAX_SIZE, false, true, tree_build},
     {"tetra", 1, SCENE_TETRA_DEFAULT_SIZE, SCENE_TETRA_MAX_SIZE, false, false, tetra_build},
+    {"mount", SCENE_MOUNT_MIN_SIZE, SCENE_MOUNT_DEFAULT_SIZE, SCENE_MOUNT_MAX_SIZE, false, false,
+     mount_build},
+    {"balls", 1, SCENE_BALLS_DEFAULT_SIZE, SCENE_BALLS_MAX_SIZE, false, false, balls_build},
+    {"gears", 1, SCENE_GEARS_DEFAULT_SIZE, SCENE_GEARS_MAX_SIZE, false, false, gears_build},
 };
+#define NGENERATORS (sizeof generators / sizeof generators[0])
+
+/* See scene.h. */
+const char *scene_generator_names(void) {
+    static char names[256];
+    if (!names[0])
+        for (size_t i = 0; i < NGENERATORS; i++)
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", i ? ", " : "",
+                     generators[i].name);
+    return names;
+}
 
 /* Load the scene the options select (see scene.h). */
 int scene_load(const scene_options *o, scene *s, char *err, size_t errlen) {
     memset(s, 0, sizeof *s);
     if (!o || !o->source || !o->source[0]) {
-        snprintf(err, errlen, "no scene given (teapot, tree, tetra or an .nff file)");
+        snprintf(err, errlen, "no scene given (%s or an .nff file)", scene_generator_names());
         return -1;
     }
     if (o->deal < 0) {
@@ -69,16 +103,17 @@ int scene_load(const scene_options *o, scene *s, char *err, size_t errlen) {
         return -1;
     }
     const struct generator *g = NULL;
-    for (size_t i = 0; i < sizeof generators / sizeof generators[0]; i++)
+    for (size_t i = 0; i < NGENERATORS; i++)
         if (!strcmp(o->source, generators[i].name)) g = &generators[i];
     if (!g) {
         /* ground 0 (off) is accepted everywhere: a zeroed options struct
          * must load any scene. */
         if (o->size || o->board || o->ground == 1) {
-            snprintf(err, errlen, "%s only applies to the generators (teapot, tree, tetra)",
+            snprintf(err, errlen, "%s only applies to the generators (%s)",
                      o->size    ? "--size"
                      : o->board ? "--board"
-                                : "--ground");
+                                : "--ground",
+                     scene_generator_names());
             return -1;
         }
         return scene_nff_read_file(o->source, o->two_sided, s, err, errlen);

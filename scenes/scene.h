@@ -115,6 +115,10 @@ static inline size_t scene_deal_nth(int procs, int g, int node, size_t k) {
  * of range give 0. */
 size_t scene_teapot_triangles(int size);
 size_t scene_tree_triangles(int size);
+/* The generators' names as a list for messages and help ("teapot, tree,
+ * tetra, ..."), in the order of their table in scene.c. */
+const char *scene_generator_names(void);
+
 /* 4^s for SPD's tetra. */
 size_t scene_tetra_triangles(int size);
 

@@ -2,8 +2,12 @@
 #include "scenes/scene_build.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "scenes/polygon.h"
 
 /* Zero s and attach it to a fresh builder bounded at max_tris triangles. */
 void scene_build_init(scene_builder *b, scene *s, size_t max_tris) {
@@ -87,38 +91,62 @@ int scene_build_spd_setting(scene_builder *b, const scene_view *view, const floa
     return 0;
 }
 
-/* Append a polygon as a fan with its Newell normal on every vertex. */
-int scene_build_polygon(scene_builder *b, const double (*v)[3], size_t n) {
-    double nx = 0, ny = 0, nz = 0;
-    for (size_t i = 0; i < n; i++) {
-        const double *a = v[i], *c = v[(i + 1) % n];
-        nx += (a[1] - c[1]) * (a[2] + c[2]);
-        ny += (a[2] - c[2]) * (a[0] + c[0]);
-        nz += (a[0] - c[0]) * (a[1] + c[1]);
-    }
-    double len = sqrt(nx * nx + ny * ny + nz * nz);
-    if (len > 0 && isfinite(len)) {
-        nx /= len;
-        ny /= len;
-        nz /= len;
-    } else {
-        nx = 0;
-        ny = 0;
-        nz = 1;
-    }
+/* Append a polygon, triangulated, with its own or its Newell normal on
+ * every vertex (scene_build.h). */
+int scene_build_polygon_normals(scene_builder *b, const double (*v)[3], const double (*vn)[3],
+                                size_t n, char *why, size_t whylen) {
+    if (why && whylen) why[0] = '\0';
     if (n < 3) return 0;
-    if (scene_build_reserve(b, n - 2)) return -1;
-    for (size_t i = 1; i + 1 < n; i++) {
-        scene_tri *t = scene_build_tri(b);
-        const double *corner[3] = {v[0], v[i], v[i + 1]};
-        for (int k = 0; k < 3; k++) {
-            for (int d = 0; d < 3; d++) t->p[k][d] = (float)corner[k][d];
-            t->n[k][0] = (float)nx;
-            t->n[k][1] = (float)ny;
-            t->n[k][2] = (float)nz;
+    double nrm[3];
+    scene_polygon_newell(v, n, nrm);
+    double len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    if (len > 0 && isfinite(len)) {
+        for (int d = 0; d < 3; d++) nrm[d] /= len;
+    } else {
+        nrm[0] = nrm[1] = 0;
+        nrm[2] = 1;
+    }
+    /* Up to SCENE_POLYGON_STACK_VERTICES everything stays on the stack;
+     * past it one block holds the triangles and the scratch (none past
+     * SCENE_POLYGON_MAX_CONCAVE: only a convex polygon, cut without it,
+     * is accepted there). */
+    size_t stack_tri[SCENE_POLYGON_STACK_VERTICES - 2][3];
+    size_t(*tri)[3] = stack_tri;
+    void *block = NULL, *scratch = NULL;
+    if (n > SCENE_POLYGON_STACK_VERTICES) {
+        size_t tri_bytes = (n - 2) * sizeof *tri;
+        size_t scratch_bytes = n <= SCENE_POLYGON_MAX_CONCAVE ? scene_polygon_scratch_bytes(n) : 0;
+        if (n > SIZE_MAX / 64 || !(block = malloc(tri_bytes + scratch_bytes))) {
+            if (why && whylen) snprintf(why, whylen, "out of memory");
+            return -1;
+        }
+        tri = block;
+        if (scratch_bytes) scratch = (char *)block + tri_bytes; /* tri_bytes: a multiple of 8 */
+    }
+    size_t k;
+    int rc = 0;
+    if (scene_polygon_triangulate(v, n, tri, &k, scratch, why, whylen)) rc = -2;
+    else if (scene_build_reserve(b, k)) {
+        if (why && whylen) snprintf(why, whylen, "out of memory");
+        rc = -1;
+    }
+    for (size_t t = 0; rc == 0 && t < k; t++) {
+        scene_tri *out = scene_build_tri(b);
+        for (int m = 0; m < 3; m++) {
+            const double *p = v[tri[t][m]], *q = vn ? vn[tri[t][m]] : nrm;
+            for (int d = 0; d < 3; d++) {
+                out->p[m][d] = (float)p[d];
+                out->n[m][d] = (float)q[d];
+            }
         }
     }
-    return 0;
+    free(block);
+    return rc;
+}
+
+/* A polygon with its Newell normal; any failure is -1 (scene_build.h). */
+int scene_build_polygon(scene_builder *b, const double (*v)[3], size_t n) {
+    return scene_build_polygon_normals(b, v, NULL, n, NULL, 0) ? -1 : 0;
 }
 
 /* Free every array and zero the scene. */

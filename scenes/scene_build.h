@@ -40,9 +40,21 @@ int scene_build_light(scene_builder *b, const float pos[3], const float color[3]
 int scene_build_spd_setting(scene_builder *b, const scene_view *view, const float (*pos)[3],
                             size_t n);
 
-/* Append a flat convex polygon as a triangle fan (v0, vi, vi+1), every
- * vertex carrying the polygon's normal (Newell's method; +Z when the
- * polygon has no area). Returns 0 or -1 as scene_build_reserve. */
+/* Append a planar polygon of n vertices, convex or concave, as triangles
+ * (scenes/polygon.h): a convex one as the fan (v0, vi, vi+1), any other
+ * simple one by ear clipping, every triangle wound as the polygon is. Each
+ * vertex carries its own normal vn[i] when vn is not NULL, else the
+ * polygon's Newell normal (+Z when it has no area). Returns 0 (n < 3
+ * appends nothing); -1 as scene_build_reserve fails, why "out of memory";
+ * -2 when the polygon is not simple or has no area, with why saying so
+ * (polygon.h's phrase, such as "edges 1-2 and 3-4 crossing"), nothing
+ * appended. why may be NULL. */
+int scene_build_polygon_normals(scene_builder *b, const double (*v)[3], const double (*vn)[3],
+                                size_t n, char *why, size_t whylen);
+
+/* The same with the Newell normal on every vertex, for generators:
+ * returns 0, or -1 when memory runs out, max_tris is passed or the
+ * polygon is not simple. */
 int scene_build_polygon(scene_builder *b, const double (*v)[3], size_t n);
 
 /* Release everything built so far and zero the scene. */

@@ -95,6 +95,22 @@ expect_status scene_export_teapot 0 "$DS" scene teapot --size 6 --nff-out "$TMP/
 same_pp scene_export_teapot_matches_spd "$TMP/teapot6.nff" "$fixtures/teapot-s6.nff"
 expect_status scene_export_tree 0 "$DS" scene tree --size 3 --nff-out "$TMP/tree3.nff"
 same_pp scene_export_tree_matches_spd "$TMP/tree3.nff" "$fixtures/tree-s3.nff"
+# SPD's other scenes: the generator's triangles against SPD's file as the
+# reader triangulates it (p polygons, concave gear faces), one for one
+for case in mount:4:mount-s4-t mount:5:mount-s5-t balls:1:balls-s1-t gears:2:gears-s2 tetra:4:tetra-s4; do
+    IFS=: read -r name size fixture <<<"$case"
+    expect_status "scene_export_$fixture" 0 "$DS" scene "$name" --size "$size" --nff-out "$TMP/gen.nff"
+    expect_status "scene_reread_$fixture" 0 "$DS" scene "$fixtures/$fixture.nff" --nff-out "$TMP/spd.nff"
+    same_pp "scene_export_${fixture}_matches_spd" "$TMP/gen.nff" "$TMP/spd.nff"
+done
+expect_status scene_gears_default 0 "$DS" scene gears --json
+expect_eq scene_gears_default_triangles "$(json_num "$TMP/out" triangles)" 292866
+expect_status scene_mount_default 0 "$DS" scene mount --json
+expect_eq scene_mount_default_triangles "$(json_num "$TMP/out" triangles)" 131504
+expect_status scene_balls_default 0 "$DS" scene balls --json
+expect_eq scene_balls_default_triangles "$(json_num "$TMP/out" triangles)" 88562
+expect_status scene_gears_beyond_max 2 "$DS" scene gears --size 31
+expect_match scene_gears_beyond_max_message "$TMP/err" 'gears size 31 is out of range: expected 1..30'
 expect_eq scene_export_no_temporaries "$(ls "$TMP" | grep -c '\.tmp\.')" 0
 # Reading the export back gives the same scene.
 expect_status scene_export_reread 0 "$DS" scene "$TMP/teapot6.nff" --json

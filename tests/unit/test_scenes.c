@@ -8,68 +8,18 @@
 #include <math.h>
 #include <string.h>
 
+#include "scenes/balls.h"
+#include "scenes/gears.h"
+#include "scenes/mount.h"
 #include "scenes/nff.h"
 #include "scenes/scene.h"
-
-#define TOL 1e-4
+#include "tests/unit/scene_check.h"
 
 /* Load a generated scene or fail the test. */
 static void load(scene *s, const char *src, int size, bool board, int ground) {
     scene_options o = {.source = src, .size = size, .board = board, .ground = ground};
     char err[256] = "";
     cr_assert_eq(scene_load(&o, s, err, sizeof err), 0, "%s", err);
-}
-
-/* Read a fixture with the NFF reader or fail the test. */
-static void load_fixture(scene *s, const char *name) {
-    char path[256], err[256] = "";
-    snprintf(path, sizeof path, "tests/fixtures/%s", name);
-    cr_assert_eq(scene_nff_read_file(path, false, s, err, sizeof err), 0, "%s", err);
-}
-
-/* Assert triangles a[0..n) and b[0..n) agree within TOL, naming the first
- * that does not. */
-static void same_tris(const scene_tri *a, const scene_tri *b, size_t n, const char *what) {
-    for (size_t i = 0; i < n; i++)
-        for (int k = 0; k < 3; k++)
-            for (int d = 0; d < 3; d++) {
-                cr_assert(fabsf(a[i].p[k][d] - b[i].p[k][d]) <= TOL,
-                          "%s: triangle %zu vertex %d position[%d]: %g vs %g", what, i, k, d,
-                          a[i].p[k][d], b[i].p[k][d]);
-                cr_assert(fabsf(a[i].n[k][d] - b[i].n[k][d]) <= TOL,
-                          "%s: triangle %zu vertex %d normal[%d]: %g vs %g", what, i, k, d,
-                          a[i].n[k][d], b[i].n[k][d]);
-            }
-}
-
-/* Assert materials, view, lights and background agree. */
-static void same_setting(const scene *a, const scene *b) {
-    cr_assert_eq(a->nmats, b->nmats);
-    for (size_t i = 0; i < a->nmats; i++) {
-        const scene_material *x = &a->mats[i], *y = &b->mats[i];
-        for (int d = 0; d < 3; d++) cr_assert_float_eq(x->color[d], y->color[d], 1e-6);
-        cr_assert_float_eq(x->kd, y->kd, 1e-6);
-        cr_assert_float_eq(x->ks, y->ks, 1e-6);
-        cr_assert_float_eq(x->shine, y->shine, 1e-3);
-        cr_assert_float_eq(x->transmittance, y->transmittance, 1e-6);
-    }
-    for (size_t i = 0; i < a->ntris; i++) cr_assert_eq(a->tris[i].material, b->tris[i].material);
-    cr_assert_eq(a->nlights, b->nlights);
-    for (size_t i = 0; i < a->nlights; i++)
-        for (int d = 0; d < 3; d++) {
-            cr_assert_float_eq(a->lights[i].pos[d], b->lights[i].pos[d], 1e-5);
-            cr_assert_float_eq(a->lights[i].color[d], b->lights[i].color[d], 1e-6);
-        }
-    for (int d = 0; d < 3; d++) {
-        cr_assert_float_eq(a->background[d], b->background[d], 1e-6);
-        cr_assert_float_eq(a->view.from[d], b->view.from[d], 1e-6);
-        cr_assert_float_eq(a->view.at[d], b->view.at[d], 1e-6);
-        cr_assert_float_eq(a->view.up[d], b->view.up[d], 1e-6);
-    }
-    cr_assert_float_eq(a->view.angle_deg, b->view.angle_deg, 1e-6);
-    cr_assert_float_eq(a->view.hither, b->view.hither, 1e-6);
-    cr_assert_eq(a->view.width, b->view.width);
-    cr_assert_eq(a->view.height, b->view.height);
 }
 
 Test(scenes, teapot_counts) {
@@ -140,16 +90,16 @@ Test(scenes, tree_counts) {
 
 Test(scenes, teapot_matches_spd_fixture) {
     scene spd, gen, bare;
-    load_fixture(&spd, "teapot-s6.nff");
+    test_load_fixture(&spd, "teapot-s6.nff");
     cr_assert_eq(spd.ntris, 72 + 2256);
     load(&gen, "teapot", 6, true, -1);
     cr_assert_eq(gen.ntris, spd.ntris);
-    same_tris(gen.tris, spd.tris, gen.ntris, "teapot -s 6 with board");
-    same_setting(&gen, &spd);
+    test_same_tris(gen.tris, spd.tris, gen.ntris, "teapot -s 6 with board");
+    test_same_setting(&gen, &spd, false);
     /* Without the board the object is the same triangles, from index 0. */
     load(&bare, "teapot", 6, false, -1);
     cr_assert_eq(bare.ntris, 2256);
-    same_tris(bare.tris, spd.tris + 72, bare.ntris, "teapot -s 6");
+    test_same_tris(bare.tris, spd.tris + 72, bare.ntris, "teapot -s 6");
     scene_free(&spd);
     scene_free(&gen);
     scene_free(&bare);
@@ -157,15 +107,15 @@ Test(scenes, teapot_matches_spd_fixture) {
 
 Test(scenes, tree_matches_spd_fixture) {
     scene spd, gen, bare;
-    load_fixture(&spd, "tree-s3.nff");
+    test_load_fixture(&spd, "tree-s3.nff");
     cr_assert_eq(spd.ntris, 2 + 3120);
     load(&gen, "tree", 3, false, 1);
     cr_assert_eq(gen.ntris, spd.ntris);
-    same_tris(gen.tris, spd.tris, gen.ntris, "tree -s 3 -t with ground");
-    same_setting(&gen, &spd);
+    test_same_tris(gen.tris, spd.tris, gen.ntris, "tree -s 3 -t with ground");
+    test_same_setting(&gen, &spd, false);
     load(&bare, "tree", 3, false, 0);
     cr_assert_eq(bare.ntris, 3120);
-    same_tris(bare.tris, spd.tris + 2, bare.ntris, "tree -s 3 -t");
+    test_same_tris(bare.tris, spd.tris + 2, bare.ntris, "tree -s 3 -t");
     scene_free(&spd);
     scene_free(&gen);
     scene_free(&bare);
@@ -297,13 +247,13 @@ static void load_fails(const scene_options *o, const char *want) {
  * view, light and material as `tetra -s 4` writes. */
 Test(scenes, tetra_matches_spd_fixture) {
     scene spd, gen;
-    load_fixture(&spd, "tetra-s4.nff");
+    test_load_fixture(&spd, "tetra-s4.nff");
     cr_assert_eq(spd.ntris, 256);
     load(&gen, "tetra", 4, false, -1);
     cr_assert_eq(gen.ntris, spd.ntris);
     cr_assert_eq(gen.nobject_tris, 256);
-    same_tris(gen.tris, spd.tris, gen.ntris, "tetra -s 4");
-    same_setting(&gen, &spd);
+    test_same_tris(gen.tris, spd.tris, gen.ntris, "tetra -s 4");
+    test_same_setting(&gen, &spd, false);
     cr_assert_not(gen.mats[0].two_sided);
     for (int s = 1; s <= 6; s++) cr_assert_eq(scene_tetra_triangles(s), (size_t)1 << (2 * s));
     cr_assert_eq(scene_tetra_triangles(0), 0);
@@ -364,4 +314,33 @@ Test(scenes, generators_are_deterministic) {
     cr_assert(memcmp(a.tris, b.tris, a.ntris * sizeof *a.tris) == 0);
     scene_free(&a);
     scene_free(&b);
+}
+
+/* Every generator by name through scene_load, at sizes whose counts its
+ * own function gives; the list the messages and help show is the table. */
+Test(scenes, every_generator_by_name) {
+    cr_assert_str_eq(scene_generator_names(), "teapot, tree, tetra, mount, balls, gears");
+    static const struct {
+        const char *name;
+        int size;
+        size_t (*count)(int size);
+        size_t extra; /* triangles besides the count: SPD's ground */
+    } cases[] = {
+        {"tetra", 3, scene_tetra_triangles, 0},   {"mount", 3, scene_mount_triangles, 0},
+        {"balls", 1, scene_balls_triangles, 2},   {"gears", 2, scene_gears_triangles, 0},
+        {"teapot", 4, scene_teapot_triangles, 0}, {"tree", 2, scene_tree_triangles, 0},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        scene s;
+        load(&s, cases[i].name, cases[i].size, false, -1);
+        cr_assert_eq(s.ntris, cases[i].count(cases[i].size) + cases[i].extra, "%s -s %d: %zu",
+                     cases[i].name, cases[i].size, s.ntris);
+        cr_assert_str_eq(s.name, cases[i].name);
+        scene_free(&s);
+    }
+    char err[256] = "";
+    scene s;
+    scene_options none = {.source = NULL, .ground = -1};
+    cr_assert_eq(scene_load(&none, &s, err, sizeof err), -1);
+    cr_assert(strstr(err, "(teapot, tree, tetra, mount, balls, gears or an .nff file)"), "%s", err);
 }
