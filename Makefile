@@ -54,12 +54,28 @@ LIB_A     = $(BUILD)/libdeltasim.a
 
 .PHONY: all deps test test-unit test-asan test-cli test-run helpers bench bench-render \
         bench-engine bench-sim fuzz golden-check golden-update golden-all \
-        calibrate reproduce clean docs format
+        calibrate reproduce clean docs format install uninstall
 
 all: deltasim
 
 deltasim: $(BUILD)/deltasim
 	@cp $< $@
+
+# 'make install PREFIX=DIR' (default /usr/local; DESTDIR for packaging):
+# the program in DIR/bin, the machine files (the default one, the Paragon,
+# calibrate.ini and bands.ini) in DIR/share/deltasim/machine/, where the
+# program looks for them beside itself.
+PREFIX ?= /usr/local
+INSTALL_MACHINES := $(wildcard machine/*.ini)
+install: deltasim
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/deltasim/machine
+	install -m 755 deltasim $(DESTDIR)$(PREFIX)/bin/deltasim
+	install -m 644 $(INSTALL_MACHINES) $(DESTDIR)$(PREFIX)/share/deltasim/machine/
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/deltasim
+	rm -f $(addprefix $(DESTDIR)$(PREFIX)/share/deltasim/machine/,$(notdir $(INSTALL_MACHINES)))
+	-rmdir $(DESTDIR)$(PREFIX)/share/deltasim/machine $(DESTDIR)$(PREFIX)/share/deltasim
 
 $(BUILD)/deltasim: $(CLI_OBJ) $(LIB_A)
 	$(if $(Q),@echo "  LINK    $@")

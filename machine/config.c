@@ -506,8 +506,12 @@ int machine_config_find(const char *path, machine_config *cfg, char *err, size_t
     if (n > 0) {
         exe[n] = '\0';
         char *slash = strrchr(exe, '/');
-        if (slash) {
-            strcpy(slash + 1, "machine/delta.ini");
+        /* beside the program (a checkout), then as `make install` lays it
+         * out: PREFIX/bin/deltasim and PREFIX/share/deltasim/machine/ */
+        static const char *const beside[2] = {"machine/delta.ini",
+                                              "../share/deltasim/machine/delta.ini"};
+        for (int i = 0; slash && i < 2; i++) {
+            strcpy(slash + 1, beside[i]);
             if (access(exe, R_OK) == 0) return machine_config_load(exe, cfg, err, errlen);
         }
     }
@@ -515,8 +519,8 @@ int machine_config_find(const char *path, machine_config *cfg, char *err, size_t
         return machine_config_load("machine/delta.ini", cfg, err, errlen);
     snprintf(err, errlen,
              "no machine file: machine/delta.ini is neither next to the "
-             "executable nor under the current directory (give --machine F or set "
-             "DELTASIM_MACHINE)");
+             "executable, nor in its ../share/deltasim/, nor under the current directory "
+             "(give --machine F or set DELTASIM_MACHINE)");
     return -1;
 }
 

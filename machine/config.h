@@ -130,7 +130,8 @@ int machine_config_set(machine_config *cfg, const char *name, const char *value,
 
 /* Load the machine file a command should use: `path` when given, else
  * $DELTASIM_MACHINE when set, else machine/delta.ini next to the running
- * executable, else machine/delta.ini under the current directory. Returns
+ * executable, else ../share/deltasim/machine/delta.ini from it (the
+ * installed layout), else machine/delta.ini under the current directory. Returns
  * 0, or -1 with a message in err (FILE:LINE for a bad file). */
 int machine_config_find(const char *path, machine_config *cfg, char *err, size_t errlen);
 
