@@ -102,10 +102,12 @@ int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_con
 /* Run the grid; 0, or -1 with every failed cell named in err (the
  * others have their results all the same). */
 int exp_sweep_run(exp_sweep *sw, int jobs, char *err, size_t errlen);
-/* A table for the terminal, or the CSV (scene, machine, the swept key's
- * value when there is one, scheme, procs, mesh, the rates and times,
- * messages, bytes, fits as yes/no, or "failed" and no numbers for a cell
- * that failed). */
+/* A table for the terminal, or the CSV: Table 2's columns as `table2
+ * --csv` writes them (scene, scheme, procs, tri_per_s, frame_s, render_s,
+ * compose_s, fits as yes/no, or "failed" for a cell that failed; no rate
+ * or times where it does not fit), then the machine with its overrides,
+ * the swept key's value when there is one, mesh, idle_s, messages,
+ * bytes; numbers in the shortest form that reads back exactly. */
 void exp_sweep_print_text(const exp_sweep *sw, FILE *f);
 void exp_sweep_print_csv(const exp_sweep *sw, FILE *f);
 void exp_sweep_free(exp_sweep *sw);

@@ -105,34 +105,48 @@ void exp_sweep_print_text(const exp_sweep *sw, FILE *f) {
     }
 }
 
-/* See experiments.h. */
+/* A number column: ",V" in the shortest form that reads back, or "," when
+ * the cell has no such number. */
+static void number_col(FILE *f, bool have, double v) {
+    fputc(',', f);
+    if (have) io_csv_number(f, v);
+}
+
+/* See experiments.h: Table 2's columns first, as `table2 --csv` writes
+ * them (a cell that does not fit has no rate or times; a failed one says
+ * so in `fits`), then the machine with its overrides, the swept key's
+ * value, and the sweep's own columns. */
 void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
     const char *key = sw->spec.set_key;
-    fputs("scene,machine,", f);
+    fputs("scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits,machine,", f);
     if (key) {
         io_csv_field(f, key);
         fputc(',', f);
     }
-    fputs("scheme,procs,mesh,tri_per_s,frame_s,render_s,compose_s,idle_s,messages,bytes,fits\n", f);
+    fputs("mesh,idle_s,messages,bytes\n", f);
     for (int i = 0; i < sw->ncells; i++) {
         const exp_cell *c = &sw->cells[i];
+        bool ran = c->r.status == 0, fits = ran && c->r.fits;
         io_csv_field(f, c->scene_name);
-        fputc(',', f);
+        fprintf(f, ",%s,%d", c->scheme, c->procs);
+        number_col(f, fits, exp_cell_rate(c));
+        number_col(f, fits, exp_seconds(c->r.frame_ps));
+        number_col(f, fits, exp_seconds(c->r.render_ps));
+        number_col(f, fits, exp_seconds(c->r.compose_ps));
+        fprintf(f, ",%s,", !ran ? "failed" : fits ? "yes" : "no");
         io_csv_field(f, c->mc->name);
-        fputc(',', f);
         if (key) {
-            io_csv_field(f, value_of(sw, i));
             fputc(',', f);
+            io_csv_field(f, value_of(sw, i));
         }
-        if (c->r.status) { /* no numbers: the cell failed (exp_sweep_run names why) */
-            fprintf(f, "%s,%d,,,,,,,,,failed\n", c->scheme, c->procs);
+        if (!ran) { /* no numbers: the cell failed (exp_sweep_run names why) */
+            fputs(",,,,\n", f);
             continue;
         }
-        fprintf(f, "%s,%d,%dx%d,%.17g,%.17g,%.17g,%.17g,%.17g,%llu,%llu,%s\n", c->scheme, c->procs,
-                c->r.rows, c->r.cols, exp_cell_rate(c), exp_seconds(c->r.frame_ps),
-                exp_seconds(c->r.render_ps), exp_seconds(c->r.compose_ps),
-                exp_seconds(c->r.idle_ps), (unsigned long long)c->r.messages,
-                (unsigned long long)c->r.bytes, c->r.fits ? "yes" : "no");
+        fprintf(f, ",%dx%d", c->r.rows, c->r.cols);
+        number_col(f, true, exp_seconds(c->r.idle_ps));
+        fprintf(f, ",%llu,%llu\n", (unsigned long long)c->r.messages,
+                (unsigned long long)c->r.bytes);
     }
 }
 

@@ -277,8 +277,8 @@ void exp_t2_print_markdown(exp_t2 *t, FILE *f) {
 /* Print a time column: seconds at full precision, empty if it does not
  * fit. */
 static void time_col(FILE *f, const exp_cell *c, sim_time ps) {
-    if (c->r.fits) fprintf(f, ",%.17g", exp_seconds(ps));
-    else fputc(',', f);
+    fputc(',', f);
+    if (c->r.fits) io_csv_number(f, exp_seconds(ps));
 }
 
 /* One CSV row per cell (experiments.h). */
@@ -288,7 +288,7 @@ void exp_t2_print_csv(exp_t2 *t, FILE *f) {
     for (int i = 0; i < EXP_T2_NCELLS; i++) {
         const exp_cell *c = &t->cells[i];
         fprintf(f, "%s,%s,%d,", c->scene_name, c->scheme, c->procs);
-        if (c->r.fits) fprintf(f, "%.17g", exp_cell_rate(c));
+        if (c->r.fits) io_csv_number(f, exp_cell_rate(c));
         time_col(f, c, c->r.frame_ps);
         time_col(f, c, c->r.render_ps);
         time_col(f, c, c->r.compose_ps);
@@ -298,8 +298,14 @@ void exp_t2_print_csv(exp_t2 *t, FILE *f) {
             fputs(",,,,", f);
         } else if (t->banded) {
             const exp_cell_band *b = &t->band[i];
-            if (b->hi > 0) fprintf(f, ",%.17g,%.17g", b->lo, b->hi);
-            else fputs(",,", f);
+            if (b->hi > 0) {
+                fputc(',', f);
+                io_csv_number(f, b->lo);
+                fputc(',', f);
+                io_csv_number(f, b->hi);
+            } else {
+                fputs(",,", f);
+            }
             fprintf(f, ",%s,%s", b->widest < 0 ? "" : t->bands.keys[b->widest].name,
                     b->fit_flip < 0 ? "" : t->bands.keys[b->fit_flip].name);
         }

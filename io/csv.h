@@ -8,4 +8,9 @@
 
 void io_csv_field(FILE *f, const char *s);
 
+/* A number in the shortest form that reads back as the same double
+ * (strtod), at most 17 significant digits: 0.25, 1.490398085875, 1e-07.
+ * For a NaN or an infinity, what printf writes. */
+void io_csv_number(FILE *f, double v);
+
 #endif

@@ -18,7 +18,7 @@ passed=0; failed=0
 run_unit() {   # label binary
     local label=$1 bin=$2 out rc line
     if [ ! -x "$bin" ]; then echo "$label: $bin missing"; failed=$((failed + 1)); return; fi
-    echo "== $label ($bin)"
+    announce "$label ($bin)"
     out=$(LSAN_OPTIONS="suppressions=$top/tests/lsan.supp:print_suppressions=0" \
           "$bin" --jobs 2 2>&1); rc=$?
     line=$(printf '%s\n' "$out" | grep 'Synthesis:' | tail -1)
@@ -34,12 +34,24 @@ run_unit() {   # label binary
     if [ "$rc" -ne 0 ] && [ "$t" -eq "$p" ]; then failed=$((failed + 1)); fi
 }
 
+# Progress: every stage says its place among all of them and the time so
+# far, so a long run is never silent.
+stages=0; stage=0; started=$SECONDS
+for f in tests/cli/test_*.sh tests/hostile/test_*.sh tests/golden/check.sh; do
+    [ -f "$f" ] && stages=$((stages + 1))
+done
+[ "${1:-}" != "--cli-only" ] && stages=$((stages + 1 + ${2:+1}))
+announce() {   # what
+    stage=$((stage + 1))
+    echo "== [$stage/$stages, $((SECONDS - started)) s] $1"
+}
+
 run_scripts() {   # label glob...
     local label=$1; shift
     local f
     for f in "$@"; do
         [ -f "$f" ] || continue
-        echo "== $label: $f"
+        announce "$label: $f"
         bash "$f" || echo "FAIL $f exited non-zero" >>"$RESULTS"
     done
 }
@@ -52,6 +64,7 @@ run_scripts "cli" tests/cli/test_*.sh
 run_scripts "hostile" tests/hostile/test_*.sh
 [ -x tests/golden/check.sh ] && run_scripts "golden" tests/golden/check.sh
 
+echo "== done in $((SECONDS - started)) s"
 p=$(grep -c '^ok ' "$RESULTS"); f=$(grep -c '^FAIL ' "$RESULTS")
 grep '^FAIL ' "$RESULTS"
 passed=$((passed + p)); failed=$((failed + f))

@@ -205,30 +205,41 @@ expect_status sweep_set_sweep 0 "$DS" "${SW[@]}" --set-sweep "$KEY=1600,3200" --
 for v in 1600 3200; do
     expect_status "sweep_set_$v" 0 "$DS" "${SW[@]}" --set "$KEY=$v" --csv "$TMP/s$v.csv"
 done
+# Table 2's columns, the machine (9), the swept value (10), then the
+# sweep's own: the value's column is the only one --set-sweep adds
 expect_eq sweep_set_sweep_header "$(head -1 "$TMP/ss.csv")" \
-    "$(head -1 "$TMP/s1600.csv" | sed "s/^scene,machine,/scene,machine,$KEY,/")"
+    "$(head -1 "$TMP/s1600.csv" | sed "s/,machine,/,machine,$KEY,/")"
 expect_eq sweep_set_sweep_rows "$(tail -n +2 "$TMP/ss.csv" | wc -l | tr -d ' ')" 8
 for v in 1600 3200; do
     expect_same "sweep_set_sweep_${v}_as_set" \
-        "$(tail -n +2 "$TMP/ss.csv" | awk -F, -v v=$v '$3 == v' | cut -d, -f1,2,4-)" \
+        "$(tail -n +2 "$TMP/ss.csv" | awk -F, -v v=$v '$10 == v' | cut -d, -f1-9,11-)" \
         "$(tail -n +2 "$TMP/s$v.csv")"
     expect_eq "sweep_set_sweep_${v}_machine" \
-        "$(tail -n +2 "$TMP/ss.csv" | awk -F, -v v=$v '$3 == v { print $2 }' | sort -u)" \
+        "$(tail -n +2 "$TMP/ss.csv" | awk -F, -v v=$v '$10 == v { print $9 }' | sort -u)" \
         "$BASE_NAME [$KEY=$v]"
 done
 expect_differ sweep_set_sweep_values_differ \
-    "$(awk -F, '$3 == 1600' "$TMP/ss.csv" | cut -d, -f7-)" "$(awk -F, '$3 == 3200' "$TMP/ss.csv" | cut -d, -f7-)"
-# each row against run --set: the simulated columns
-cols=$(head -1 "$TMP/ss.csv" | cut -d, -f7-13)   # tri_per_s .. bytes
+    "$(awk -F, '$10 == 1600' "$TMP/ss.csv" | cut -d, -f4-7,12-)" \
+    "$(awk -F, '$10 == 3200' "$TMP/ss.csv" | cut -d, -f4-7,12-)"
+# each row against run --set: the simulated columns, as numbers (the CSV
+# writes the shortest form that reads back, JSON 17 digits)
+same_numbers() {   # NAME "a,b,..." "a,b,..."
+    if awk -v x="$2" -v y="$3" 'BEGIN { n = split(x, a, ","); m = split(y, b, ",")
+            if (n != m) exit 1; for (i = 1; i <= n; i++) if (a[i] + 0 != b[i] + 0) exit 1 }'
+    then pass "$1"; else fail "$1" "'$2' against '$3'"; fi
+}
 tail -n +2 "$TMP/ss.csv" >"$TMP/ss.rows"
-while IFS=, read -r _ _ v scheme procs mesh rest; do
+while IFS=, read -r _ scheme procs tri frame render compose fits _ v mesh idle messages bytes; do
     name=sweep_row_${v}_${scheme}_$procs
     "$DS" run teapot --size 3 --width 64 --procs "$procs" --scheme "$scheme" --machine "$INI" \
         --set "$KEY=$v" --json >"$TMP/row.json" 2>"$TMP/err" || fail "${name}_run" "$(head -c 300 "$TMP/err")"
     want=""
-    for k in ${cols//,/ }; do want="$want,$(json_num "$TMP/row.json" "$k")"; done
-    expect_same "${name}_as_run" "$(cut -d, -f1-7 <<<"$rest")" "${want#,}"
+    for k in tri_per_s frame_s render_s compose_s idle_s messages bytes; do
+        want="$want,$(json_num "$TMP/row.json" "$k")"
+    done
+    same_numbers "${name}_as_run" "$tri,$frame,$render,$compose,$idle,$messages,$bytes" "${want#,}"
     expect_eq "${name}_mesh" "$mesh" "$(json_str "$TMP/row.json" mesh)"
+    expect_eq "${name}_fits" "$fits" yes
 done <"$TMP/ss.rows"
 # bad values in the list: refused naming --set-sweep, in the words of --set
 for c in "lots,not_number" "-3,negative"; do
