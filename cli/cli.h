@@ -211,5 +211,6 @@ int cmd_net(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
 int cmd_table2(int argc, char **argv);
 int cmd_figures(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
 
 #endif

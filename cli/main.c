@@ -21,6 +21,7 @@ static const command commands[] = {
     {"calibrate", cmd_calibrate, "fit the free node costs to Table 2; --holdout checks it"},
     {"table2", cmd_table2, "the paper's Table 2, simulated, beside the paper's"},
     {"figures", cmd_figures, "the paper's Figures 6 and 8-12"},
+    {"plot", cmd_plot, "a sweep's or table2's CSV drawn against the processor count"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -144,6 +144,7 @@ void cli_help(const cli_spec *spec, FILE *f) {
             fprintf(f, "  %-24s %s\n", form, o->help);
         }
     }
+    fputs("\nwhat every output and field means: docs/outputs.md\n", f);
 }
 
 /* The option named by arg (up to its '='), and the group index, or NULL. */

@@ -337,6 +337,27 @@ int exp_holdout(const exp_fit_spec *spec, const machine_config *mc, int jobs, in
 int exp_figures(const char *outdir, const char *table, const machine_config *mc, int jobs,
                 char *err, size_t errlen);
 
+/* ================================================================= plot */
+
+/* What `deltasim plot` draws against the processor count. */
+typedef enum exp_plot_y {
+    EXP_PLOT_RATE,    /* triangles per second                         */
+    EXP_PLOT_SPEEDUP, /* Pmin T(Pmin) / T(P), per series               */
+    EXP_PLOT_FRAME,   /* the frame, ms                                 */
+    EXP_PLOT_COMPOSE  /* the slowest node's composition, ms            */
+} exp_plot_y;
+
+/* "rate", "speedup", "frame" or "compose" into *y; 0, or -1. */
+int exp_plot_y_parse(const char *name, exp_plot_y *y);
+
+/* Draw the CSV at csv (`sweep --csv` or `table2 --csv`: one line per
+ * scene, scheme and machine with its overrides; cells that do not fit or
+ * failed are gaps) as y against P into out (PNG, or SVG when it ends in
+ * .svg), its data beside it as F.dat. 0; -2 with err naming the file,
+ * line and value when the CSV is not such a file; -1 when gnuplot or a
+ * write fails. */
+int exp_plot(const char *csv, exp_plot_y y, const char *out, char *err, size_t errlen);
+
 /* ============================================================ the network */
 
 #define EXP_NET_MAX_SIZES 64
