@@ -10,8 +10,14 @@
 # must hold exactly what the command prints, or, when the command names
 # @OUT@, what it writes into that file; a code fence (a line starting
 # with ```) right after the begin line and right before the end line is
-# kept and not compared. `make docs` (this script with --update) rewrites
-# every block from a fresh run.
+# kept and not compared. A number quoted in a sentence is written
+#
+#   <!-- quote: deltasim CMD | FILTER -->VALUE<!-- /quote -->
+#
+# and VALUE must be what FILTER (a shell pipeline: awk, grep, sed, wc...)
+# makes of the command's output (or of @OUT@), on one line. `make docs`
+# (this script with --update) rewrites every block and quote from a fresh
+# run.
 #   tests/cli/test_docs.sh            check (one result line a block)
 #   tests/cli/test_docs.sh --update   rewrite the blocks
 set -u
@@ -20,28 +26,61 @@ here=$(cd "$(dirname "$0")" && pwd)
 update=false
 [ "${1:-}" = "--update" ] && update=true
 
-# The output of one block's command into $2 (cached by command text).
+# The output of one block's command into $2 (cached by command text):
+# "deltasim ARGS", or "deltasim ARGS | FILTER" with FILTER a shell
+# pipeline run on what the command printed (or wrote into @OUT@).
 declare -A cache
 run_block() {   # command-text out-file -> status
-    local cmd=$1 out=$2 key
+    local cmd=$1 out=$2 filter="" key
+    if [[ "$cmd" == *" | "* ]]; then filter=${cmd#*" | "}; cmd=${cmd%%" | "*}; fi
     key=$(printf '%s' "$cmd" | md5sum | cut -c1-16)
-    if [ -n "${cache[$key]:-}" ]; then cp "${cache[$key]}" "$out"; return 0; fi
     local words="${cmd#deltasim }" file="$TMP/block-$key.out"
     [ "$words" = "$cmd" ] && return 2   # not a deltasim command
-    words=${words//@OUT@/$file}
-    # shellcheck disable=SC2086   # the command's words, as the doc writes them
-    if [[ "$cmd" == *@OUT@* ]]; then
-        "$DS" $words >/dev/null 2>"$TMP/block.err" || return 1
-    else
-        "$DS" $words >"$file" 2>"$TMP/block.err" || return 1
+    if [ -z "${cache[$key]:-}" ]; then
+        words=${words//@OUT@/$file}
+        # shellcheck disable=SC2086   # the command's words, as the doc writes them
+        if [[ "$cmd" == *@OUT@* ]]; then
+            "$DS" $words >/dev/null 2>"$TMP/block.err" || return 1
+        else
+            "$DS" $words >"$file" 2>"$TMP/block.err" || return 1
+        fi
+        cache[$key]=$file
     fi
-    cache[$key]=$file
-    cp "$file" "$out"
+    if [ -n "$filter" ]; then
+        bash -c "$filter" <"${cache[$key]}" >"$out" 2>"$TMP/block.err" || return 1
+    else
+        cp "${cache[$key]}" "$out"
+    fi
+}
+
+# The line with every quote in it checked (and, updating, rewritten);
+# one result line a quote. Args: the line, the doc, the quote counter's
+# name.
+quotes() {
+    local rest=$1 doc=$2 out="" pre spec val want name
+    while [[ "$rest" == *"<!-- quote: "*" -->"*"<!-- /quote -->"* ]]; do
+        pre=${rest%%"<!-- quote: "*}; rest=${rest#*"<!-- quote: "}
+        spec=${rest%%" -->"*}; rest=${rest#*" -->"}
+        val=${rest%%"<!-- /quote -->"*}; rest=${rest#*"<!-- /quote -->"}
+        nquote=$((nquote + 1))
+        name="docs_${doc//[^A-Za-z0-9]/_}_quote_$nquote"
+        if ! run_block "$spec" "$TMP/qwant"; then
+            fail "$name" "'$spec' failed: $(head -c 300 "$TMP/block.err")"
+            want=$val
+        else
+            want=$(tr '\n' ' ' <"$TMP/qwant" | sed 's/ *$//')
+            if [ "$want" = "$val" ] || $update; then pass "$name"
+            else fail "$name" "$doc: '$val' is stale, '$spec' gives '$want' (make docs)"; want=$val; fi
+        fi
+        out+="$pre<!-- quote: $spec -->$want<!-- /quote -->"
+    done
+    printf '%s\n' "$out$rest"
 }
 
 for doc in README.md docs/*.md; do
     [ -f "$doc" ] || continue
-    grep -q '^<!-- begin: ' "$doc" || continue
+    grep -q '^<!-- begin: \|<!-- quote: ' "$doc" || continue
+    nquote=0
     n=0
     new="$TMP/new.md"
     : >"$new"
@@ -85,7 +124,9 @@ for doc in README.md docs/*.md; do
             printf '%s\n' "$line" >>"$new"
             continue
         fi
-        if $in_block; then printf '%s\n' "$line" >>"$TMP/have"; else printf '%s\n' "$line" >>"$new"; fi
+        if $in_block; then printf '%s\n' "$line" >>"$TMP/have"
+        elif [[ "$line" == *"<!-- quote: "* ]]; then quotes "$line" "$doc" >>"$new"
+        else printf '%s\n' "$line" >>"$new"; fi
     done <"$doc"
     if $in_block; then fail "docs_${doc//[^A-Za-z0-9]/_}_open" "$doc: a block is never ended"; continue; fi
     if $update && ! cmp -s "$doc" "$new"; then

@@ -301,19 +301,22 @@ Test(experiments, a_sweep_over_a_machine_key, .init = setup, .fini = teardown) {
     FILE *f = open_memstream(&buf, &len);
     exp_sweep_print_csv(&sw, f);
     fclose(f);
-    cr_expect(!strncmp(buf, "scene,machine,pixels.record_bytes,scheme,procs,mesh,", 51), "%s", buf);
+    static const char head[] = "scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits,"
+                               "machine,pixels.record_bytes,mesh,idle_s,messages,bytes\n";
+    cr_expect(!strncmp(buf, head, sizeof head - 1), "Table 2's columns, then the sweep's: %s", buf);
     int lines = 0;
     for (char *p = buf; *p; p++) lines += *p == '\n';
     cr_expect_eq(lines, 9, "a header and 8 rows");
-    char *row = strstr(buf, ",16,dpfsl,4,2x2,");
+    /* the row of dpfsl on 4 nodes with 16-byte records: the machine with
+     * its setting, then the value, then the mesh */
+    char *row = NULL;
+    for (char *p = strstr(buf, "\nteapot,dpfsl,4,"); p && !row;
+         p = strstr(p + 1, "\nteapot,dpfsl,4,"))
+        if (strstr(p, "record_bytes=16],16,2x2,") &&
+            strstr(p, "record_bytes=16],16,2x2,") < strchr(p + 1, '\n'))
+            row = p + 1;
     cr_expect_not_null(row, "%s", buf);
-    if (row) {
-        char *start = row;
-        while (start > buf && start[-1] != '\n') start--;
-        cr_expect(!strncmp(start, "teapot,", 7), "the scene first: %.60s", start);
-        cr_expect(strstr(start, "record_bytes=16") && strstr(start, "record_bytes=16") < row,
-                  "the machine says the setting: %.80s", start);
-    }
+    if (row) cr_expect(strstr(row, ",yes,"), "the cell fits: %.120s", row);
     free(buf);
     exp_sweep_free(&sw);
     cr_expect_null(sw.cells);
