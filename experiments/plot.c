@@ -5,7 +5,8 @@
  * columns are found by their names, so any file of that format (and
  * columns added after them) reads. A series is one (scene, scheme,
  * machine) triple, the machine's name carrying its --set overrides, so a
- * --set-sweep or two machine files give one line each. Cells that do not
+ * --set-sweep or two machine files give one line each (the CSVs of two
+ * sweeps concatenated, each with its header, are one file). Cells that do not
  * fit or failed leave a gap. The data goes to gnuplot as a data file, one
  * block per series whose first line is its title (read by `columnheader`),
  * so no name reaches gnuplot's parser.
@@ -170,15 +171,17 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
         char *nl = strchr(line, '\n'), *next = nl ? nl + 1 : line + strlen(line);
         if (nl) *nl = '\0';
         lineno++;
-        if (lineno == 1) {
+        /* a header starts the file, and may start it again: the CSVs of
+         * several sweeps concatenated draw as one plot */
+        if (lineno == 1 || !strncmp(line, "scene,scheme,procs,", 19)) {
             int nh = split_csv(line, head);
             for (int k = 0; k < 9 && nh > 0; k++)
                 if ((col[k] = column(head, nh, need[k])) < 0 && k < 8) nh = -1;
             if (nh < 0) {
                 snprintf(err, errlen,
-                         "%s:1: expected the header of `deltasim sweep --csv` or "
+                         "%s:%d: expected the header of `deltasim sweep --csv` or "
                          "`deltasim table2 --csv`",
-                         path);
+                         path, lineno);
                 rc = -1;
             }
         } else if (*line) {

@@ -58,3 +58,10 @@ expect_match plot_bad_procs_msg "$TMP/err" "bad.csv:2: procs 'four'"
 expect_status plot_bad_y 2 "$DS" plot "$TMP/sw.csv" --y area
 expect_match plot_bad_y_msg "$TMP/err" "--y 'area': expected rate, speedup, frame or compose"
 expect_status plot_same_file 2 "$DS" plot "$TMP/sw.csv" -o "$TMP/sw.csv"
+# two machine files: their sweeps concatenated, headers and all, draw as one
+"$DS" sweep teapot --size 3 --width 64 --schemes dpfsl --procs 4,8,16 --machine machine/paragon.ini \
+    --csv "$TMP/para.csv" 2>/dev/null
+cat "$TMP/sw.csv" "$TMP/para.csv" >"$TMP/both.csv"
+expect_status plot_two_machines 0 "$DS" plot "$TMP/both.csv" -o "$TMP/both.png"
+expect_eq plot_two_machines_series "$(grep -c '^"' "$TMP/both.dat")" 5
+expect_match plot_two_machines_paragon "$TMP/both.dat" '^"teapot dpfsl, .*Paragon'
