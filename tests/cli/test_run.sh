@@ -113,9 +113,9 @@ expect_status sweep_csv 0 "$DS" sweep teapot --size 5 --width 64 --schemes dpfl,
 expect_status sweep_csv_serial 0 "$DS" sweep teapot --size 5 --width 64 --schemes dpfl,dpfsl \
     --procs 1,8,64 --csv "$TMP/s1.csv" --jobs 1
 expect_eq sweep_header "$(head -1 "$TMP/s2.csv")" \
-    "scene,machine,scheme,procs,mesh,tri_per_s,frame_s,render_s,compose_s,idle_s,messages,bytes,fits"
+    "scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits,machine,mesh,idle_s,messages,bytes"
 expect_eq sweep_rows "$(wc -l <"$TMP/s2.csv" | tr -d ' ')" 7
-expect_eq sweep_order "$(cut -d, -f3,4,5 "$TMP/s2.csv" | tail -n +2 | tr '\n' ' ')" \
+expect_eq sweep_order "$(cut -d, -f2,3,10 "$TMP/s2.csv" | tail -n +2 | tr '\n' ' ')" \
     "dpfl,1,1x1 dpfl,8,2x4 dpfl,64,8x8 dpfsl,1,1x1 dpfsl,8,2x4 dpfsl,64,8x8 "
 if cmp -s "$TMP/s1.csv" "$TMP/s2.csv"; then pass sweep_jobs_agree; else fail sweep_jobs_agree "CSV differs with --jobs"; fi
 expect_match sweep_progress "$TMP/err" '\[6/6\]'
