@@ -49,3 +49,15 @@ void test_load_small(machine_config *mc, scene *teapot, scene *tree) {
     scene_options t = {.source = "tree", .size = 2, .ground = -1};
     cr_assert_eq(scene_load(&t, tree, err, sizeof err), 0, "%s", err);
 }
+
+/* See scratch.h. */
+comp_config test_comp_config(const scene *s, const machine_config *mc, const char *scheme, int rows,
+                             int cols, int width, int height) {
+    return (comp_config){.s = s,
+                         .mc = mc,
+                         .rows = rows,
+                         .cols = cols,
+                         .scheme = scheme,
+                         .width = width,
+                         .height = height};
+}

@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 
+#include "compose/compose.h"
 #include "machine/config.h"
 #include "scenes/scene.h"
 
@@ -23,5 +24,10 @@ int test_scratch_entries(void);
 /* machine/delta.ini, SPD's teapot at size 3 and tree at size 2: small
  * enough for a frame of every scheme in a fraction of a second. */
 void test_load_small(machine_config *mc, scene *teapot, scene *tree);
+
+/* A frame's configuration: scene s on machine mc, `scheme` on rows x
+ * cols at width x height, default options, no image, no observer. */
+comp_config test_comp_config(const scene *s, const machine_config *mc, const char *scheme, int rows,
+                             int cols, int width, int height);
 
 #endif

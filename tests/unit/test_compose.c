@@ -11,6 +11,7 @@
 
 #include "compose/compose.h"
 #include "compose/costs.h"
+#include "tests/unit/scratch.h"
 
 #define W 96
 #define H 96
@@ -56,15 +57,9 @@ static void teardown(void) {
 static void run_opt(const scene *s, const char *scheme, int rows, int cols, comp_options o,
                     comp_result *r, rast_frame *img) {
     char err[4096];
-    comp_config c = {.s = s,
-                     .mc = &mc,
-                     .rows = rows,
-                     .cols = cols,
-                     .scheme = scheme,
-                     .width = W,
-                     .height = H,
-                     .opt = o,
-                     .want_image = img != NULL};
+    comp_config c = test_comp_config(s, &mc, scheme, rows, cols, W, H);
+    c.opt = o;
+    c.want_image = img != NULL;
     cr_assert_eq(comp_run(&c, r, img, err, sizeof err), COMP_OK, "%s %dx%d: %s", scheme, rows, cols,
                  err);
 }

@@ -152,15 +152,9 @@ static void run(const scene *s, const char *scheme, int rows, int cols, const ob
     if (rq) cr_assert_not_null(o);
     rast_frame local;
     rast_frame *image = img ? img : &local;
-    comp_config cfg = {.s = s,
-                       .mc = &mc,
-                       .rows = rows,
-                       .cols = cols,
-                       .scheme = scheme,
-                       .width = W,
-                       .height = H,
-                       .want_image = true,
-                       .observe = o ? obs_observer(o) : NULL};
+    comp_config cfg = test_comp_config(s, &mc, scheme, rows, cols, W, H);
+    cfg.want_image = true;
+    cfg.observe = o ? obs_observer(o) : NULL;
     cr_assert_eq(comp_run(&cfg, res, image, err, sizeof err), COMP_OK, "%s %dx%d: %s", scheme, rows,
                  cols, err);
     if (o) {
