@@ -20,7 +20,7 @@ CC := gcc
 endif
 
 BUILD   ?= build/$(notdir $(CC))$(subst -,,$(OPT))-$(CTX)$(if $(SAN),-$(SAN))
-PKGS    := cglm OpenEXR libpng inih gsl
+PKGS    := cglm OpenEXR libpng inih gsl zlib
 
 CFLAGS_BASE = -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -g \
               -ffp-contract=off -fno-fast-math $(OPT) -I.
@@ -36,7 +36,7 @@ endif
 # pkg-config is read lazily (recursive '=') so that 'make deps' can install
 # the packages before anything asks for their flags.
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
-PKG_LIBS   = $(shell pkg-config --libs cglm libpng inih gsl) -lOpenEXRCore -lm -lpthread
+PKG_LIBS   = $(shell pkg-config --libs cglm libpng inih gsl zlib) -lOpenEXRCore -lm -lpthread
 CFLAGS     = $(CFLAGS_BASE) $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS     = $(LDFLAGS_SAN) $(PKG_LIBS)
 
@@ -126,7 +126,7 @@ $(BUILD)/bench_%: $(BUILD)/tests/bench/bench_%.o $(LIB_A)
 
 # ---------------------------------------------------------------- packages
 DEB_PKGS := build-essential pkg-config clang libclang-rt-dev libcglm-dev \
-            libopenexr-dev libpng-dev libinih-dev libgsl-dev libcriterion-dev gnuplot-nox
+            libopenexr-dev libpng-dev zlib1g-dev libinih-dev libgsl-dev libcriterion-dev gnuplot-nox
 
 deps:
 	@missing=""; for p in $(DEB_PKGS); do \

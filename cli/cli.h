@@ -28,7 +28,8 @@ typedef enum cli_kind {
     CLI_INT,   /* int *: a whole number in [lo, hi]                   */
     CLI_ONOFF, /* int *: "on" 1, "off" 0                              */
     CLI_LIST,  /* cli_list *: repeatable, each value appended         */
-    CLI_BYTES  /* uint64_t *: bytes, N or N with K, M, G or T (x 1024) */
+    CLI_BYTES, /* uint64_t *: bytes, N or N with K, M, G or T (x 1024) */
+    CLI_SPAN   /* sim_time[2]: T0:T1 of simulated time, T0 < T1       */
 } cli_kind;
 
 #define CLI_MAX_LIST 64
@@ -138,8 +139,12 @@ typedef struct cli_frame_opts {
     {"--trace", "F.json", "a Chrome/Perfetto trace of every node", CLI_TEXT,                 \
      &(rq)->trace_path, 0, 0},                                                                 \
     {"--trace-max", "N", "at most N trace events (2,000,000)", CLI_INT, trace_max, 1, 1 << 30}, \
+    {"--trace-window", "T0:T1", "only what overlaps T0..T1 of simulated time (ms, or s/us/ns/ps)", \
+     CLI_SPAN, (rq)->trace_window, 0, 0},                                                      \
     {"--timeline", "F.png", "a row per node, time across", CLI_TEXT, &(rq)->timeline_path, 0, \
      0},                                                                                       \
+    {"--timeline-window", "T0:T1", "the timeline of T0..T1 only (ms, or s/us/ns/ps)", CLI_SPAN, \
+     (rq)->timeline_window, 0, 0},                                                             \
     {"--links", "F.png", "a heat map of the mesh's channels", CLI_TEXT, &(rq)->links_png, 0,  \
      0},                                                                                       \
     {"--links-csv", "F.csv", "the channels' loads as a table", CLI_TEXT, &(rq)->links_csv, 0, \

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -78,9 +77,8 @@ static const char *human_bytes(uint64_t bytes, char *buf, size_t len) {
     static const char *const units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
     int u = 0;
     double v = (double)bytes;
-    while (v >= 1024 && u < 6) v /= 1024, u++;
-    if (u == 0) snprintf(buf, len, "%llu bytes", (unsigned long long)bytes);
-    else snprintf(buf, len, "%.1f %s", v, units[u]);
+    for (; v >= 1024 && u < 6; u++) v /= 1024;
+    snprintf(buf, len, u ? "%.1f %s" : "%.0f %s", v, units[u]);
     return buf;
 }
 
@@ -97,30 +95,12 @@ int cli_host_check(const cli_spec *spec, const cli_host_opts *ho, uint64_t need,
     return -1;
 }
 
-/* Whether path is standard output: "-", or a name of the same file. */
-static bool is_stdout(const char *path, const struct stat *st, bool exists) {
-    struct stat out;
-    return !strcmp(path, "-") ||
-           (exists && fstat(STDOUT_FILENO, &out) == 0 && out.st_dev == st->st_dev &&
-            out.st_ino == st->st_ino && !S_ISCHR(st->st_mode)) ||
-           !strcmp(path, "/dev/stdout");
-}
-
-/* Whether two outputs would write one file (see cli.h). */
-static bool same_output(const char *a, const char *b) {
-    struct stat sa, sb;
-    bool ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
-    if (is_stdout(a, &sa, ea) || is_stdout(b, &sb, eb))
-        return is_stdout(a, &sa, ea) && is_stdout(b, &sb, eb);
-    return io_out_same(a, b);
-}
-
 /* See cli.h. */
 int cli_outputs_distinct(const cli_spec *spec, const char *const *opt, const char *const *path,
                          int n) {
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
-            if (path[i] && path[j] && same_output(path[i], path[j]))
+            if (path[i] && path[j] && io_out_same(path[i], path[j]))
                 return cli_usage_error(spec, "%s '%s' and %s '%s' name the same file", opt[i],
                                        path[i], opt[j], path[j]),
                        -1;
@@ -170,6 +150,14 @@ static int store(const cli_spec *spec, const cli_opt *o, const char *v) {
     case CLI_BYTES:
         if (parse_bytes(v, o->dest))
             return cli_usage_error(spec, "%s '%s': expected a number of bytes (e.g. 512M, 8G)",
+                                   o->name, v),
+                   -1;
+        return 0;
+    case CLI_SPAN:
+        if (sim_time_span_parse(v, o->dest))
+            return cli_usage_error(spec,
+                                   "%s '%s': expected T0:T1, a start before an end in simulated "
+                                   "time (10:20 is ms; units s, ms, us, ns, ps: 1.5ms:2ms)",
                                    o->name, v),
                    -1;
         return 0;

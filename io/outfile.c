@@ -226,8 +226,19 @@ static bool place_of(const char *path, out_place *pl) {
     return true;
 }
 
+/* Whether path is standard output: "-", /dev/stdout, or the file it is
+ * redirected to by another name (a character device such as /dev/null
+ * is no one's). */
+static bool is_stdout(const char *path) {
+    struct stat st, out;
+    return !strcmp(path, "-") || !strcmp(path, "/dev/stdout") ||
+           (stat(path, &st) == 0 && fstat(STDOUT_FILENO, &out) == 0 && out.st_dev == st.st_dev &&
+            out.st_ino == st.st_ino && !S_ISCHR(st.st_mode));
+}
+
 /* See outfile.h. */
 bool io_out_same(const char *a, const char *b) {
+    if (is_stdout(a) || is_stdout(b)) return is_stdout(a) && is_stdout(b);
     out_place pa, pb;
     if (!place_of(a, &pa) || !place_of(b, &pb)) return !strcmp(a, b);
     return pa.exists == pb.exists && pa.dev == pb.dev && pa.ino == pb.ino && !pa.device &&

@@ -58,8 +58,8 @@ void io_out_abort(io_out *o);
 /* Whether outputs a and b would end in one file: the same existing file
  * (a character device such as /dev/null excepted: it takes any number),
  * or, for names not yet there, the same name in the same directory, each
- * after its symbolic links are followed. Standard output ("-",
- * /dev/stdout, or its file by another name) is the caller's to compare. */
+ * after its symbolic links are followed; or both standard output ("-",
+ * /dev/stdout, or its file by another name). */
 bool io_out_same(const char *a, const char *b);
 
 #endif

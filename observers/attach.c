@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "observers/observers.h"
+#include "observers/progress.h"
 
 struct obs_run {
     obs_request rq;
@@ -61,25 +62,36 @@ int obs_finish(obs_run *o, const comp_config *cfg, const comp_result *res, const
         snprintf(err, errlen, "out of memory for the link statistics");
         return -1;
     }
-    if (rq->trace_path && obs_trace_write(o->trace, res, label, rq->trace_path, err, errlen))
-        return -1;
-    if (rq->timeline_path &&
-        obs_timeline_write(o->trace, res, titled(title, sizeof title, "timeline", label),
-                           rq->timeline_path, err, errlen))
-        return -1;
-    if (rq->links_csv && obs_links_write_csv(&o->links, rq->links_csv, err, errlen)) return -1;
-    if (rq->links_png && obs_links_write_png(&o->links, rq->links_metric,
-                                             titled(title, sizeof title, "link loads", label),
-                                             rq->links_png, err, errlen))
-        return -1;
-    if (rq->mosaic_path) {
-        rast_ctx *ctx = rast_prepare(cfg->s, img->width, img->height, err, errlen);
-        int rc = !ctx || obs_mosaic_write(cfg->s, ctx, cfg->rows, cfg->cols, cfg->deal, img,
-                                          rq->mosaic_width, rq->mosaic_path, err, errlen);
-        rast_ctx_free(ctx);
-        if (rc) return -1;
+    obs_progress p; /* each step says so on stderr when it takes over a second */
+    int rc = 0;
+    if (rq->trace_path) {
+        obs_progress_begin(&p, "--trace", rq->trace_path);
+        rc = obs_trace_write(o->trace, res, label, rq->trace_window, rq->trace_path, err, errlen);
+        obs_progress_end(&p);
     }
-    return 0;
+    if (!rc && rq->timeline_path) {
+        obs_progress_begin(&p, "--timeline", rq->timeline_path);
+        rc = obs_timeline_write(o->trace, res, titled(title, sizeof title, "timeline", label),
+                                rq->timeline_window, rq->timeline_path, err, errlen);
+        obs_progress_end(&p);
+    }
+    if (!rc && rq->links_csv) rc = obs_links_write_csv(&o->links, rq->links_csv, err, errlen);
+    if (!rc && rq->links_png) {
+        obs_progress_begin(&p, "--links", rq->links_png);
+        rc = obs_links_write_png(&o->links, rq->links_metric,
+                                 titled(title, sizeof title, "link loads", label), rq->links_png,
+                                 err, errlen);
+        obs_progress_end(&p);
+    }
+    if (!rc && rq->mosaic_path) {
+        obs_progress_begin(&p, "--mosaic", rq->mosaic_path);
+        rast_ctx *ctx = rast_prepare(cfg->s, img->width, img->height, err, errlen);
+        rc = !ctx || obs_mosaic_write(cfg->s, ctx, cfg->rows, cfg->cols, cfg->deal, img,
+                                      rq->mosaic_width, rq->mosaic_path, err, errlen);
+        rast_ctx_free(ctx);
+        obs_progress_end(&p);
+    }
+    return rc ? -1 : 0;
 }
 
 /* See observers.h. */

@@ -36,11 +36,13 @@ typedef enum obs_links_metric { OBS_LINKS_BYTES, OBS_LINKS_BUSY } obs_links_metr
 
 /* What to watch and where to write it; NULL paths: not asked for. */
 typedef struct obs_request {
-    const char *trace_path;    /* Chrome trace (JSON)                     */
-    uint64_t trace_max;        /* event cap; 0: OBS_TRACE_DEFAULT_MAX     */
-    const char *timeline_path; /* timeline picture (PNG)                  */
-    const char *links_png;     /* heat map of the channels (PNG)          */
-    const char *links_csv;     /* the channels as a table                 */
+    const char *trace_path;      /* Chrome trace (JSON)                     */
+    uint64_t trace_max;          /* event cap; 0: OBS_TRACE_DEFAULT_MAX     */
+    sim_time trace_window[2];    /* [from, to) ps of it; to 0: the frame    */
+    const char *timeline_path;   /* timeline picture (PNG)                  */
+    sim_time timeline_window[2]; /* the same for the timeline             */
+    const char *links_png;       /* heat map of the channels (PNG)          */
+    const char *links_csv;       /* the channels as a table                 */
     obs_links_metric links_metric;
     const char *mosaic_path; /* every node's sub-image (PNG)            */
     int mosaic_width;        /* 0: OBS_MOSAIC_DEFAULT_WIDTH             */
@@ -103,17 +105,21 @@ void obs_trace_free(obs_trace *t);
 const sim_hooks *obs_trace_hooks(obs_trace *t);
 /* The message observer: pass it with ud = t (comp_observer.messages). */
 void obs_trace_message(void *t, const nx_event *ev);
-/* Write the trace of the finished run res to path; `label` goes into the
- * metadata ("otherData"). Returns 0, or -1 with a message in err. */
-int obs_trace_write(obs_trace *t, const comp_result *res, const char *label, const char *path,
-                    char *err, size_t errlen);
+/* Write the trace of the finished run res to path (gzip-compressed when
+ * it ends in .gz); `label` goes into the metadata ("otherData"). With a
+ * window (window[1] > 0), only the slices that overlap [window[0],
+ * window[1]) ps, cut to it, and the points and messages inside it.
+ * Returns 0, or -1 with a message in err. */
+int obs_trace_write(obs_trace *t, const comp_result *res, const char *label,
+                    const sim_time window[2], const char *path, char *err, size_t errlen);
 /* The timeline picture of the finished run res (PNG): one row per node,
  * time across in 1000 bins, each bin coloured by what the node mostly did
  * (render, compose, idle; NX wait when it waited for at least half the
  * bin), from the state and NX call slices collected (not the ones a cap
- * cut). 0, or -1 with err. */
-int obs_timeline_write(obs_trace *t, const comp_result *res, const char *title, const char *path,
-                       char *err, size_t errlen);
+ * cut). With a window (window[1] > 0) the bins cover [window[0],
+ * window[1]) ps only. 0, or -1 with err. */
+int obs_timeline_write(obs_trace *t, const comp_result *res, const char *title,
+                       const sim_time window[2], const char *path, char *err, size_t errlen);
 
 /* ------------------------------------------------------------ link loads */
 

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io/gzip.h"
 #include "io/json.h"
 #include "io/outfile.h"
 #include "observers/trace_int.h"
@@ -395,32 +396,96 @@ void obs_trace_finish(obs_trace *t, const comp_result *res) {
     }
 }
 
+/* A window of the trace: [from, to) ps, and the message numbers whose
+ * send and arrival both fall in it (a flow is kept whole or not at all). */
+typedef struct trace_window {
+    sim_time from, to;
+    uint64_t *whole; /* sorted */
+    size_t nwhole;
+} trace_window;
+
+/* Compare two message numbers (qsort, bsearch). */
+static int id_cmp(const void *a, const void *b) {
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Whether r shows in w: a slice that overlaps it, a point inside it, a
+ * flow end whose message is whole in it. */
+static bool shows(const trace_window *w, const trec *r) {
+    if (r->kind == K_STATE || r->kind == K_CALL) return r->t < w->to && r->t + r->dur > w->from;
+    if (r->t < w->from || r->t >= w->to) return false;
+    if (r->kind != K_FLOW_S && r->kind != K_FLOW_F) return true;
+    return bsearch(&r->id, w->whole, w->nwhole, sizeof *w->whole, id_cmp) != NULL;
+}
+
+/* Set up w for [from, to) (to 0: to the end of time) over t's flows: the
+ * messages both of whose ends are inside. 0, or -1 out of memory. */
+static int window_init(trace_window *w, const obs_trace *t, const sim_time span[2]) {
+    *w = (trace_window){.from = span ? span[0] : 0, .to = span && span[1] ? span[1] : INT64_MAX};
+    const trec_list *fl = &t->cat[C_FLOW];
+    uint64_t *sent = malloc((fl->n + 1) * sizeof *sent);
+    w->whole = malloc((fl->n + 1) * sizeof *w->whole);
+    if (!sent || !w->whole) {
+        free(sent);
+        free(w->whole);
+        return -1;
+    }
+    size_t ns = 0;
+    for (size_t i = 0; i < fl->n; i++)
+        if (fl->v[i].kind == K_FLOW_S && fl->v[i].t >= w->from && fl->v[i].t < w->to)
+            sent[ns++] = fl->v[i].id;
+    qsort(sent, ns, sizeof *sent, id_cmp);
+    for (size_t i = 0; i < fl->n; i++)
+        if (fl->v[i].kind == K_FLOW_F && fl->v[i].t >= w->from && fl->v[i].t < w->to &&
+            bsearch(&fl->v[i].id, sent, ns, sizeof *sent, id_cmp))
+            w->whole[w->nwhole++] = fl->v[i].id;
+    qsort(w->whole, w->nwhole, sizeof *w->whole, id_cmp);
+    free(sent);
+    return 0;
+}
+
+static int write_trace(obs_trace *t, const comp_result *res, const char *label,
+                       const trace_window *w, const char *path, char *err, size_t errlen);
+
 /* See observers.h. */
-int obs_trace_write(obs_trace *t, const comp_result *res, const char *label, const char *path,
-                    char *err, size_t errlen) {
+int obs_trace_write(obs_trace *t, const comp_result *res, const char *label,
+                    const sim_time window[2], const char *path, char *err, size_t errlen) {
     obs_trace_finish(t, res);
-    if (t->oom) {
+    trace_window w;
+    if (t->oom || window_init(&w, t, window)) {
         snprintf(err, errlen, "%s: out of memory collecting the trace", path);
         return -1;
     }
+    int rc = write_trace(t, res, label, &w, path, err, errlen);
+    free(w.whole);
+    return rc;
+}
+
+/* Write the events of t that show in w to path. 0 or -1. */
+static int write_trace(obs_trace *t, const comp_result *res, const char *label,
+                       const trace_window *w, const char *path, char *err, size_t errlen) {
+    uint64_t shown[NCAT] = {0}; /* per category, the events the window keeps */
+    for (int c = 0; c < NCAT; c++)
+        for (size_t i = 0; i < t->cat[c].n; i++) shown[c] += shows(w, &t->cat[c].v[i]);
     uint64_t meta = 2 * (uint64_t)t->rows + 2 * (uint64_t)t->procs + 2;
-    uint64_t total = meta + t->cat[C_STATE].n;
+    uint64_t total = meta + shown[C_STATE];
     bool keep[NCAT] = {true};
     char left[256] = "";
     uint64_t left_n = 0;
     uint64_t all_n = meta;
-    for (int c = 0; c < NCAT; c++) all_n += t->cat[c].n + t->cat[c].dropped;
+    for (int c = 0; c < NCAT; c++) all_n += shown[c] + t->cat[c].dropped;
     /* keep order: NX calls, counters, instants, flows (flows go first) */
     for (int c = C_CALL; c < NCAT; c++) {
-        uint64_t n = t->cat[c].n + t->cat[c].dropped;
+        uint64_t n = shown[c] + t->cat[c].dropped;
         keep[c] = !t->cat[c].dropped && total + n <= t->max;
         if (keep[c]) total += n;
     }
     for (int c = NCAT - 1; c > C_STATE; c--)
-        if (!keep[c] && t->cat[c].n + t->cat[c].dropped) {
+        if (!keep[c] && shown[c] + t->cat[c].dropped) {
             size_t l = strlen(left);
             snprintf(left + l, sizeof left - l, "%s%s", l ? ", " : "", cat_names[c]);
-            left_n += t->cat[c].n + t->cat[c].dropped;
+            left_n += shown[c] + t->cat[c].dropped;
         }
     if (left_n)
         fprintf(stderr,
@@ -435,17 +500,25 @@ int obs_trace_write(obs_trace *t, const comp_result *res, const char *label, con
 
     size_t n = 0;
     for (int c = 0; c < NCAT; c++)
-        if (keep[c]) n += t->cat[c].n;
+        if (keep[c]) n += shown[c];
     trec *all = malloc((n ? n : 1) * sizeof *all);
     if (!all) {
         snprintf(err, errlen, "%s: out of memory for %zu trace events", path, n);
         return -1;
     }
-    size_t k = 0;
+    size_t k = 0; /* the events shown, slices cut to the window */
     for (int c = 0; c < NCAT; c++)
-        if (keep[c] && t->cat[c].n) {
-            memcpy(all + k, t->cat[c].v, t->cat[c].n * sizeof *all);
-            k += t->cat[c].n;
+        for (size_t i = 0; keep[c] && i < t->cat[c].n; i++) {
+            const trec *r = &t->cat[c].v[i];
+            if (!shows(w, r)) continue;
+            all[k] = *r;
+            if (r->kind == K_STATE || r->kind == K_CALL) {
+                sim_time a = r->t > w->from ? r->t : w->from;
+                sim_time b = r->t + r->dur < w->to ? r->t + r->dur : w->to;
+                all[k].t = a;
+                all[k].dur = b - a;
+            }
+            k++;
         }
     size_t ne = 0;
     emit *em = malloc((2 * n + 1) * sizeof *em);
@@ -470,11 +543,25 @@ int obs_trace_write(obs_trace *t, const comp_result *res, const char *label, con
         free(all);
         return -1;
     }
-    FILE *f = out.f;
+    /* F.json.gz: the same JSON, gzip-compressed on its way to the file */
+    FILE *f = io_gzip_wanted(path) ? io_gzip_open(out.f) : out.f;
+    if (!f) {
+        io_out_abort(&out);
+        free(em);
+        free(all);
+        snprintf(err, errlen, "%s: out of memory for the compressor", path);
+        return -1;
+    }
     fputs("{\"displayTimeUnit\":\"ns\",\"otherData\":{\"source\":\"deltasim run\",\"run\":", f);
     io_json_string(f, label ? label : "");
     fprintf(f, ",\"procs\":%d,\"mesh\":\"%dx%d\",\"frame_us\":\"", t->procs, t->rows, t->cols);
     put_us(f, res->frame_ps);
+    if (w->to != INT64_MAX) { /* --trace-window: what the trace covers */
+        fputs("\",\"window_us\":\"", f);
+        put_us(f, w->from);
+        fputc(':', f);
+        put_us(f, w->to);
+    }
     fprintf(f,
             "\",\"events\":%zu,\"left_out\":%" PRIu64 ",\"state_slices_cut\":%" PRIu64 "},\n"
             "\"traceEvents\":[\n",
@@ -503,5 +590,10 @@ int obs_trace_write(obs_trace *t, const comp_result *res, const char *label, con
     fputs("\n]}\n", f);
     free(em);
     free(all);
+    if (f != out.f && fclose(f)) { /* the gzip member's end, and any write error */
+        io_out_abort(&out);
+        snprintf(err, errlen, "%s: cannot write the compressed trace", path);
+        return -1;
+    }
     return io_out_commit(&out, err, errlen);
 }

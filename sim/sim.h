@@ -32,6 +32,12 @@ typedef int64_t sim_time; /* picoseconds */
 typedef struct sim_engine sim_engine;
 typedef struct sim_proc sim_proc;
 
+/* "T0:T1", two simulated times, the first before the second, into
+ * span[0..1] in exact picoseconds: each digits with an optional fraction
+ * and a unit (s, ms, us, ns, ps; none: ms), up to about 100 days. 0, or
+ * -1 when the text is not such a span. */
+int sim_time_span_parse(const char *text, sim_time span[2]);
+
 /* A handle to a scheduled event, for sim_cancel. 0 is never a valid id. */
 typedef uint64_t sim_event_id;
 

@@ -124,3 +124,36 @@ expect_status viz_bad_width 2 "$DS" run "${SMALL[@]}" --procs 4 --scheme dpfl \
 expect_status viz_unwritable 1 "$DS" run "${SMALL[@]}" --procs 4 --scheme dpfl \
     --trace "$TMP/no-such-dir/t.json"
 expect_eq viz_nothing_left "$(ls "$TMP" | grep -c '^x\.\|\.tmp\.')" 0
+
+# A compressed trace: gzip of the same JSON, the same bytes every run.
+expect_status viz_gz_run 0 "$DS" run "${SMALL[@]}" --procs 16 --scheme dpfsl --trace "$TMP/z.json.gz"
+"$DS" run "${SMALL[@]}" --procs 16 --scheme dpfsl --trace "$TMP/plain.json" >/dev/null 2>&1
+if gzip -t "$TMP/z.json.gz" 2>/dev/null; then pass viz_gz_is_gzip; else fail viz_gz_is_gzip "not gzip"; fi
+if zcat "$TMP/z.json.gz" | cmp -s - "$TMP/plain.json"; then pass viz_gz_same_json
+else fail viz_gz_same_json "the uncompressed trace differs"; fi
+cp "$TMP/z.json.gz" "$TMP/z1.json.gz"
+"$DS" run "${SMALL[@]}" --procs 16 --scheme dpfsl --trace "$TMP/z.json.gz" >/dev/null 2>&1
+if cmp -s "$TMP/z.json.gz" "$TMP/z1.json.gz"; then pass viz_gz_same_bytes
+else fail viz_gz_same_bytes "two runs, two compressed files"; fi
+
+# A window of the trace and of the timeline: what overlaps it, cut to it.
+"$DS" run "${SMALL[@]}" --procs 16 --scheme dpfsl --json >"$TMP/w.json" 2>/dev/null
+frame_ps=$(json_num "$TMP/w.json" frame_ps)
+mid=$((frame_ps / 2000000000)) # ms, whole
+expect_status viz_window 0 "$DS" run "${SMALL[@]}" --procs 16 --scheme dpfsl \
+    --trace "$TMP/w.trace.json" --trace-window "$mid:$((mid + 2))" \
+    --timeline "$TMP/w.png" --timeline-window "${mid}ms:$((mid + 2))ms"
+if "$CHECK" trace "$TMP/w.trace.json" 16 >"$TMP/check.out" 2>"$TMP/check.err"; then
+    pass viz_window_valid; else fail viz_window_valid "$(cat "$TMP/check.err")"; fi
+expect_match viz_window_said "$TMP/w.trace.json" "\"window_us\":\"${mid}000\.000000:$((mid + 2))000\.000000\""
+bad_ts=$(grep -o '"ts":[0-9.]*' "$TMP/w.trace.json" | cut -d: -f2 |
+    awk -v a="${mid}000" -v b="$((mid + 2))000" '$1 + 0 < a + 0 || $1 + 0 > b + 0' | head -1)
+expect_eq viz_window_inside "$bad_ts" ""
+if [ "$(stat -c %s "$TMP/w.trace.json")" -lt "$(stat -c %s "$TMP/plain.json")" ]; then
+    pass viz_window_smaller; else fail viz_window_smaller "not smaller than the whole trace"; fi
+expect_eq viz_window_png "$("$CHECK" png "$TMP/w.png")" "1200 320"
+for w in 20:10 10:10 abc 10: :20 1x:2 -1:3; do
+    expect_status "viz_window_bad_$w" 2 "$DS" run "${SMALL[@]}" --procs 4 --scheme dpfsl \
+        --trace "$TMP/bad.json" --trace-window "$w"
+    expect_match "viz_window_bad_${w}_msg" "$TMP/err" "--trace-window '$w': expected T0:T1"
+done

@@ -247,7 +247,7 @@ static int check_trace(const char *path, int P, int node) {
     int64_t *sent = malloc(cap * sizeof *sent); /* flow id -> start ts + 1 */
     memset(sent, 0, cap * sizeof *sent);
     long nx = 0, ni = 0, ns = 0, nf = 0, nc = 0, nm = 0, nstate = 0;
-    int64_t frame = -1;
+    int64_t frame = -1, win_from = 0, win_to = -1;
     ws();
     if (*pos != '{') die("expected an object");
     pos++;
@@ -264,6 +264,15 @@ static int check_trace(const char *path, int P, int node) {
                 char b[40];
                 sscanf(f + 12, "%39[0-9.]", b);
                 frame = ps_of(b);
+            }
+            /* a windowed trace: the states tile [from, to) cut to the frame */
+            const char *w = strstr(a, "\"window_us\":\"");
+            if (w && w < pos) {
+                char b0[40], b1[40];
+                if (sscanf(w + 13, "%39[0-9.]:%39[0-9.]", b0, b1) != 2) die("a bad window_us");
+                win_from = ps_of(b0);
+                win_to = ps_of(b1);
+                for (int i = 0; i <= P; i++) tr[i].state_end = win_from;
             }
         } else if (!strcmp(key, "traceEvents")) {
             found = true;
@@ -417,10 +426,12 @@ static int check_trace(const char *path, int P, int node) {
             fprintf(stderr, "viz_check: node %d has an unclosed slice\n", i);
             return 1;
         }
-        if (frame >= 0 && tr[i].state_end != frame) {
+        int64_t last = win_to >= 0 && win_to < frame ? win_to : frame;
+        if (frame >= 0 && tr[i].state_end != last) {
             fprintf(stderr,
-                    "viz_check: node %d's states end at %" PRId64 " ps, the frame at %" PRId64 "\n",
-                    i, tr[i].state_end, frame);
+                    "viz_check: node %d's states end at %" PRId64 " ps, the frame (or window) at "
+                    "%" PRId64 "\n",
+                    i, tr[i].state_end, last);
             return 1;
         }
     }

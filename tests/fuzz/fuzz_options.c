@@ -247,6 +247,10 @@ static void parse(bool with_word, int argc, char **argv) {
     check_list(&mo.set);
     check_list(&tags);
     check_text(rq.trace_path);
+    for (int k = 0; k < 2; k++) { /* a window taken is a start before an end */
+        const sim_time *w = k ? rq.timeline_window : rq.trace_window;
+        if ((w[0] || w[1]) && !(w[0] >= 0 && w[0] < w[1])) abort();
+    }
     check_text(rq.timeline_path);
     check_text(rq.links_png);
     check_text(rq.links_csv);

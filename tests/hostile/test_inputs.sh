@@ -86,7 +86,7 @@ printing=("help" "help run" "run --help" "scene teapot --size 2" "scene $scene -
           "render $scene" "render $scene --json" "${run[*]}" "${run[*]} --json"
           "sweep $scene --schemes dpfsl --procs 4,8" "sweep $scene --schemes dpfsl --procs 4 --jobs 1"
           "net pingpong --sizes 0,64" "net exchange --procs 8 --json"
-          "calibrate --record" "table2" "table2 --bands")
+          "calibrate --record" "table2" "plot --help")
 i=0
 for c in "${printing[@]}"; do
     i=$((i + 1))

@@ -17,11 +17,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "io/json.h"
 #include "observers/digits.h"
 #include "observers/observers.h"
+#include "observers/progress.h"
 #include "render/image_io.h"
 #include "tests/unit/scratch.h"
 
@@ -975,10 +977,10 @@ Test(observers, a_file_in_a_missing_directory_fails_cleanly, .init = setup, .fin
     cr_assert_not_null(ctx);
 
     err[0] = '\0';
-    cr_expect_eq(obs_trace_write(t, &res, "x", path, err, sizeof err), -1);
+    cr_expect_eq(obs_trace_write(t, &res, "x", NULL, path, err, sizeof err), -1);
     expect_no_dir(err, path, "trace");
     err[0] = '\0';
-    cr_expect_eq(obs_timeline_write(t, &res, "x", path, err, sizeof err), -1);
+    cr_expect_eq(obs_timeline_write(t, &res, "x", NULL, path, err, sizeof err), -1);
     expect_no_dir(err, path, "timeline");
     err[0] = '\0';
     cr_expect_eq(obs_links_write_csv(&l, path, err, sizeof err), -1);
@@ -1012,7 +1014,7 @@ Test(observers, a_file_in_a_missing_directory_fails_cleanly, .init = setup, .fin
 
     /* and the same writers into the directory once it exists */
     cr_assert_eq(mkdir(missing, 0777), 0);
-    cr_expect_eq(obs_trace_write(t, &res, "x", path, err, sizeof err), 0, "%s", err);
+    cr_expect_eq(obs_trace_write(t, &res, "x", NULL, path, err, sizeof err), 0, "%s", err);
     cr_expect_eq(obs_links_write_csv(&l, path, err, sizeof err), 0, "%s", err);
     rast_ctx_free(ctx);
     obs_links_free(&l);
@@ -1020,4 +1022,35 @@ Test(observers, a_file_in_a_missing_directory_fails_cleanly, .init = setup, .fin
     obs_trace_free(t);
     rast_frame_free(&img);
     comp_result_free(&res);
+}
+
+/* What obs_progress printed on stderr while `seconds` passed, or "". */
+static const char *progress_after(double seconds) {
+    static char text[1024];
+    int fds[2];
+    cr_assert_eq(pipe(fds), 0);
+    fflush(stderr);
+    int saved = dup(STDERR_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    obs_progress p;
+    obs_progress_begin(&p, "--timeline", "F.png");
+    struct timespec left = {(time_t)seconds, (long)((seconds - (time_t)seconds) * 1e9)};
+    while (nanosleep(&left, &left) != 0) {} /* the timer's signal cuts a sleep short */
+    obs_progress_end(&p);
+    fflush(stderr);
+    dup2(saved, STDERR_FILENO);
+    close(saved);
+    close(fds[1]);
+    ssize_t n = read(fds[0], text, sizeof text - 1);
+    close(fds[0]);
+    text[n > 0 ? n : 0] = '\0';
+    return text;
+}
+
+Test(observers, a_step_over_a_second_says_so) {
+    const char *quiet = progress_after(0.05);
+    cr_expect_str_eq(quiet, "", "a short step prints nothing");
+    const char *said = progress_after(1.3);
+    cr_expect(strstr(said, "deltasim: --timeline F.png: writing...\n"), "%s", said);
+    cr_expect(strstr(said, "deltasim: --timeline F.png: done in 1."), "%s", said);
 }

@@ -252,3 +252,32 @@ Test(sim, default_time_limit_is_one_hour) {
     cr_assert_eq(l.n, 1);
     sim_destroy(eng);
 }
+
+Test(sim, time_spans_are_read_exactly) {
+    static const struct {
+        const char *text;
+        sim_time from, to;
+    } good[] = {
+        {"10:20", 10 * SIM_MS, 20 * SIM_MS},
+        {"1.5ms:2ms", 1500 * SIM_US, 2 * SIM_MS},
+        {"150us:300us", 150 * SIM_US, 300 * SIM_US},
+        {"0:1s", 0, SIM_SEC},
+        {"0.0000000001:1ps", 0, 1}, /* below a picosecond is cut */
+        {"0.000000001:2ps", 1, 2},  /* a millionth of a microsecond: 1 ps */
+        {"7ns:8ns", 7 * SIM_NS, 8 * SIM_NS},
+        {"0.1:0.3", 100 * SIM_US, 300 * SIM_US},
+    };
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        sim_time w[2] = {-1, -1};
+        cr_assert_eq(sim_time_span_parse(good[i].text, w), 0, "%s", good[i].text);
+        cr_expect_eq(w[0], good[i].from, "%s: from %lld", good[i].text, (long long)w[0]);
+        cr_expect_eq(w[1], good[i].to, "%s: to %lld", good[i].text, (long long)w[1]);
+    }
+    static const char *const bad[] = {"",      ":",       "10",           "10:",  ":20",
+                                      "20:10", "10:10",   "1x:2",         "-1:3", "1:2min",
+                                      "a:b",   "1e3:2e3", "99999999999:1"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        sim_time w[2];
+        cr_expect_eq(sim_time_span_parse(bad[i], w), -1, "'%s' taken", bad[i]);
+    }
+}
