@@ -126,7 +126,8 @@ $(BUILD)/bench_%: $(BUILD)/tests/bench/bench_%.o $(LIB_A)
 
 # ---------------------------------------------------------------- packages
 DEB_PKGS := build-essential pkg-config clang libclang-rt-dev libcglm-dev \
-            libopenexr-dev libpng-dev zlib1g-dev libinih-dev libgsl-dev libcriterion-dev gnuplot-nox
+            libopenexr-dev libpng-dev zlib1g-dev libinih-dev libgsl-dev libcriterion-dev gnuplot-nox \
+            chromium
 
 deps:
 	@missing=""; for p in $(DEB_PKGS); do \

@@ -154,7 +154,9 @@ typedef struct cli_frame_opts {
     {"--mosaic", "F.png", "every node's sub-image beside the frame", CLI_TEXT,                \
      &(rq)->mosaic_path, 0, 0},                                                                \
     {"--mosaic-width", "N", "the mosaic's width at most (4096)", CLI_INT, &(rq)->mosaic_width, \
-     64, RAST_MAX_SIDE}
+     64, RAST_MAX_SIDE},                                                                       \
+    {"--report", "F.html", "one page of the run for any browser, offline: numbers, every node, " \
+     "a zoomable timeline, link loads, mosaic", CLI_TEXT, &(rq)->report_path, 0, 0}
 
 /* The host's memory a command may plan to use. */
 typedef struct cli_host_opts {

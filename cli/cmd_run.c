@@ -109,12 +109,12 @@ int cmd_run(int argc, char **argv) {
         return cli_usage_error(&spec, "--links-metric '%s': expected bytes or busy",
                                a.links_metric);
     a.rq.trace_max = (uint64_t)a.trace_max;
-    const char *const out_opt[] = {"-o",      "--png",       "--trace", "--timeline",
-                                   "--links", "--links-csv", "--mosaic"};
+    const char *const out_opt[] = {"-o",      "--png",       "--trace",  "--timeline",
+                                   "--links", "--links-csv", "--mosaic", "--report"};
     const char *const out_path[] = {
-        a.exr,          a.png,          a.rq.trace_path, a.rq.timeline_path,
-        a.rq.links_png, a.rq.links_csv, a.rq.mosaic_path};
-    if (cli_outputs_distinct(&spec, out_opt, out_path, 7)) return CLI_USAGE;
+        a.exr,          a.png,          a.rq.trace_path,  a.rq.timeline_path,
+        a.rq.links_png, a.rq.links_csv, a.rq.mosaic_path, a.rq.report_path};
+    if (cli_outputs_distinct(&spec, out_opt, out_path, 8)) return CLI_USAGE;
     static machine_config mc;
     char err[4096];
     comp_config cc = {.mc = &mc,

@@ -30,9 +30,9 @@ obs_run *obs_start(const obs_request *rq, int rows, int cols) {
     obs_run *o = calloc(1, sizeof *o);
     if (!o) return NULL;
     o->rq = *rq;
-    o->want_links = rq->links_png || rq->links_csv;
+    o->want_links = rq->links_png || rq->links_csv || rq->report_path;
     o->ob = (comp_observer){.network = on_network, .ud = o};
-    if (rq->trace_path || rq->timeline_path) {
+    if (rq->trace_path || rq->timeline_path || rq->report_path) {
         o->trace = obs_trace_new(rows, cols, rq->trace_max);
         if (!o->trace) {
             free(o);
@@ -89,6 +89,14 @@ int obs_finish(obs_run *o, const comp_config *cfg, const comp_result *res, const
         rc = !ctx || obs_mosaic_write(cfg->s, ctx, cfg->rows, cfg->cols, cfg->deal, img,
                                       rq->mosaic_width, rq->mosaic_path, err, errlen);
         rast_ctx_free(ctx);
+        obs_progress_end(&p);
+    }
+    if (!rc && rq->report_path) {
+        obs_progress_begin(&p, "--report", rq->report_path);
+        /* the page's mosaic at most 1600 pixels across unless asked */
+        rc = obs_report_write(o->trace, &o->links, cfg, res, img, label,
+                              rq->mosaic_width ? rq->mosaic_width : 1600, rq->report_path, err,
+                              errlen);
         obs_progress_end(&p);
     }
     return rc ? -1 : 0;

@@ -173,3 +173,20 @@ int obs_links_write_png(const obs_links *l, obs_links_metric metric, const char 
     const char *texts[1] = {full};
     return io_gnuplot(script, &ha, &path, 1, texts, 1, "--links", err, errlen);
 }
+
+/* See observers.h. */
+void obs_links_json(const obs_links *l, FILE *f) {
+    mesh m = {l->rows, l->cols};
+    fputc('[', f);
+    bool first = true;
+    for (int r = 0; r < mesh_nodes(&m); r++)
+        for (int k = 0; k < 4; k++) {
+            int to = mesh_neighbor(&m, r, link_ports[k]);
+            if (to < 0) continue;
+            const net_channel_stats *c = &l->ch[mesh_channel(r, link_ports[k])];
+            fprintf(f, "%s[%d,%d,%" PRIu64 ",%" PRId64 "]", first ? "" : ",", r, to, c->bytes,
+                    c->busy_ps);
+            first = false;
+        }
+    fputc(']', f);
+}

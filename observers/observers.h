@@ -45,6 +45,7 @@ typedef struct obs_request {
     const char *links_csv;       /* the channels as a table                 */
     obs_links_metric links_metric;
     const char *mosaic_path; /* every node's sub-image (PNG)            */
+    const char *report_path; /* one self-contained HTML page of the run */
     int mosaic_width;        /* 0: OBS_MOSAIC_DEFAULT_WIDTH             */
 } obs_request;
 
@@ -152,8 +153,23 @@ int obs_links_metric_parse(const char *s, obs_links_metric *m);
 int obs_links_count(int rows, int cols);
 /* The CSV, and the heat map with `title` on top (0, or -1 with err). */
 int obs_links_write_csv(const obs_links *l, const char *path, char *err, size_t errlen);
+/* The channels as a JSON array of [from, to, wire bytes, busy ps], from
+ * and to node ranks, in the CSV's order. */
+void obs_links_json(const obs_links *l, FILE *f);
 int obs_links_write_png(const obs_links *l, obs_links_metric metric, const char *title,
                         const char *path, char *err, size_t errlen);
+
+/* ------------------------------------------------------------ report */
+
+/* One self-contained HTML page of the finished run (no network needed:
+ * inline style and script, the mosaic as a data: URI, a policy that
+ * fetches nothing): the run's numbers as `run --json` gives them, every
+ * node's breakdown, a zoomable timeline of its states and NX waits, the
+ * channels' loads and the mosaic (at most mosaic_width pixels across).
+ * t and l are what the run collected. 0, or -1 with err. */
+int obs_report_write(obs_trace *t, const obs_links *l, const comp_config *cfg,
+                     const comp_result *res, const rast_frame *img, const char *label,
+                     int mosaic_width, const char *path, char *err, size_t errlen);
 
 /* ------------------------------------------------------------ mosaic */
 

@@ -11,6 +11,8 @@
  *       NODE that node's render, compose and idle picoseconds.
  *   viz_check png F.png                 prints "W H" from the header
  *   viz_check sub BIG.png X Y SMALL.png SMALL appears in BIG at (X, Y)
+ *   viz_check ink F.png X Y W H         prints how many pixels of the
+ *                                       rectangle are not white
  * Exit 0 when everything holds, 1 with a message otherwise.
  */
 #include <ctype.h>
@@ -488,6 +490,20 @@ int main(int argc, char **argv) {
             }
         return 0;
     }
-    fprintf(stderr, "usage: viz_check trace F.json P [NODE] | png F.png | sub BIG X Y SMALL\n");
+    if (argc == 7 && !strcmp(argv[1], "ink")) {
+        int W, H, X = atoi(argv[3]), Y = atoi(argv[4]), w = atoi(argv[5]), h = atoi(argv[6]);
+        uint8_t *b = read_png(argv[2], &W, &H);
+        long inked = 0;
+        for (int y = Y < 0 ? 0 : Y; y < Y + h && y < H; y++)
+            for (int x = X < 0 ? 0 : X; x < X + w && x < W; x++) {
+                const uint8_t *p = b + ((size_t)y * W + x) * 3;
+                inked += p[0] != 255 || p[1] != 255 || p[2] != 255;
+            }
+        free(b);
+        printf("%ld\n", inked);
+        return 0;
+    }
+    fprintf(stderr, "usage: viz_check trace F.json P [NODE] | png F.png | sub BIG X Y SMALL | "
+                    "ink F.png X Y W H\n");
     return 1;
 }
