@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "experiments/exp_int.h"
 #include "io/gnuplot.h"
@@ -287,20 +288,29 @@ int exp_plot(const char *csv, exp_plot_y y, const char *out, char *err, size_t e
     d.y = y;
     if (read_csv(csv, &d, err, errlen)) return -2;
     /* the data is an output of its own, F.dat beside F.png or F.svg,
-     * written first and handed to gnuplot by name */
+     * written first and handed to gnuplot by name; beside a device, a
+     * FIFO or standard output it is only a temporary */
     io_out dat;
     char datname[4200];
     size_t n = strlen(out), stem = n;
+    struct stat st;
+    bool beside = strcmp(out, "-") && !(stat(out, &st) == 0 && !S_ISREG(st.st_mode));
     if (n >= 4 && (!strcmp(out + n - 4, ".png") || !strcmp(out + n - 4, ".svg"))) stem = n - 4;
     if (stem + 5 > sizeof datname) {
         snprintf(err, errlen, "%.64s...: a name too long", out);
         return -2;
     }
-    snprintf(datname, sizeof datname, "%.*s.dat", (int)stem, out);
+    const char *tmpdir = getenv("TMPDIR");
+    if (beside) snprintf(datname, sizeof datname, "%.*s.dat", (int)stem, out);
+    else snprintf(datname, sizeof datname, "%s/deltasim-plot.dat", tmpdir ? tmpdir : "/tmp");
     if (io_out_open(&dat, datname, err, errlen)) return -1;
     data(dat.f, &d);
-    if (io_out_commit(&dat, err, errlen)) return -1;
+    /* beside: the file committed; else gnuplot reads the temporary, then
+     * it goes */
+    if (beside && io_out_commit(&dat, err, errlen)) return -1;
+    const char *outs[1] = {out}, *texts[2] = {beside ? datname : io_out_name(&dat), csv};
     plot_script p = {&d, n >= 4 && !strcmp(out + n - 4, ".svg")};
-    const char *outs[1] = {out}, *texts[2] = {datname, csv};
-    return io_gnuplot(script, &p, outs, 1, texts, 2, "plot", err, errlen);
+    int rc = io_gnuplot(script, &p, outs, 1, texts, 2, "plot", err, errlen);
+    if (!beside) io_out_abort(&dat);
+    return rc;
 }

@@ -27,11 +27,12 @@ for n in "${names[@]}"; do
     cp "$OLDPWD/tests/fixtures/tetra-s4.nff" "./$n.nff"
     "$DS" run "./$n.nff" --procs 8 --scheme dpfsl --json --trace "./$n.json" \
         --timeline "./$n-t.png" --links "./$n-l.png" --links-csv "./$n-l.csv" \
-        --mosaic "./$n-m.png" -o "./$n.exr" --png "./$n.png" >"$TMP/out" 2>"$TMP/err"
+        --mosaic "./$n-m.png" -o "./$n.exr" --png "./$n.png" --report "./$n.html" \
+        >"$TMP/out" 2>"$TMP/err"
     rc=$?
     expect_eq "name_${i}_runs" "$rc" 0
     missing=
-    for f in "$n.json" "$n-t.png" "$n-l.png" "$n-l.csv" "$n-m.png" "$n.exr" "$n.png"; do
+    for f in "$n.json" "$n-t.png" "$n-l.png" "$n-l.csv" "$n-m.png" "$n.exr" "$n.png" "$n.html"; do
         [ -s "./$f" ] || missing="$missing '$f'"
     done
     expect_eq "name_${i}_every_file" "$missing" ""
@@ -48,6 +49,8 @@ for n in "${names[@]}"; do
     else fail "name_${i}_json_result" "no \"scene\": \"$esc\" in: $(head -c 200 "$TMP/out")"; fi
     "$DS" sweep "./$n.nff" --schemes dpfsl --procs 4 --csv "./$n.csv" >/dev/null 2>&1
     expect_eq "name_${i}_sweep" "$?" 0
+    "$DS" plot "./$n.csv" -o "./$n-plot.png" >/dev/null 2>&1
+    expect_eq "name_${i}_plot" "$?" 0
 done
 # a machine file whose name and name= key are code, in a run with every
 # drawing output

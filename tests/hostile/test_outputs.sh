@@ -22,6 +22,8 @@ writers=(
     "run-links|run teapot --size 2 --width 32 --procs 4 --scheme dpfsl --links @"
     "run-links-csv|run teapot --size 2 --width 32 --procs 4 --scheme dpfsl --links-csv @"
     "run-mosaic|run teapot --size 2 --width 32 --procs 4 --scheme dpfsl --mosaic @"
+    "run-report|run teapot --size 2 --width 32 --procs 4 --scheme dpfsl --report @"
+    "plot|plot tests/fixtures/plot-sweep.csv -o @"
     "scene-nff|scene teapot --size 2 --nff-out @"
     "sweep-csv|sweep teapot --size 2 --width 32 --schemes dpfsl --procs 4 --csv @"
 )
@@ -87,6 +89,9 @@ for spec in "${writers[@]}"; do
     cat "$d/fifo" >"$d/from-fifo" &
     reader=$!
     run_writer "$spec" "$d/fifo"
+    # a writer that failed before opening it leaves the reader waiting:
+    # open it once for writing, which ends the reader at once
+    if kill -0 "$reader" 2>/dev/null && [ "$rc" -ne 0 ]; then : >"$d/fifo"; fi
     wait "$reader"
     if [ "$rc" -eq 0 ] && [ -p "$d/fifo" ] && cmp -s "$d/from-fifo" "$d/new"; then
         pass "${name}_fifo"
