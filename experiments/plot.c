@@ -90,6 +90,16 @@ static int split_csv(char *line, char **field) {
     }
 }
 
+/* The end of the CSV record starting at p: its first line break outside
+ * quotes, or its terminating NUL. */
+static char *record_end(char *p) {
+    bool quoted = false;
+    for (; *p; p++)
+        if (*p == '"') quoted = !quoted;
+        else if (*p == '\n' && !quoted) break;
+    return p;
+}
+
 /* The index of column `name` in the header, or -1. */
 static int column(char **head, int n, const char *name) {
     for (int i = 0; i < n; i++)
@@ -169,12 +179,15 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
     int col[9], lineno = 0, rc = 0;
     char *head[PLOT_MAX_FIELDS], *f[PLOT_MAX_FIELDS], why[256];
     for (char *line = text; !rc && *line;) {
-        char *nl = strchr(line, '\n'), *next = nl ? nl + 1 : line + strlen(line);
-        if (nl) *nl = '\0';
-        lineno++;
+        char *nl = record_end(line), *next = *nl ? nl + 1 : nl;
+        int lines = 1; /* a quoted field may hold line breaks (RFC 4180) */
+        for (char *c = line; c < nl; c++) lines += *c == '\n';
+        *nl = '\0';
+        int at = lineno + 1; /* the record's first line, for messages */
+        lineno += lines;
         /* a header starts the file, and may start it again: the CSVs of
          * several sweeps concatenated draw as one plot */
-        if (lineno == 1 || !strncmp(line, "scene,scheme,procs,", 19)) {
+        if (at == 1 || !strncmp(line, "scene,scheme,procs,", 19)) {
             int nh = split_csv(line, head);
             for (int k = 0; k < 9 && nh > 0; k++)
                 if ((col[k] = column(head, nh, need[k])) < 0 && k < 8) nh = -1;
@@ -182,7 +195,7 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
                 snprintf(err, errlen,
                          "%s:%d: expected the header of `deltasim sweep --csv` or "
                          "`deltasim table2 --csv`",
-                         path, lineno);
+                         path, at);
                 rc = -1;
             }
         } else if (*line) {
@@ -191,7 +204,7 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
                 snprintf(why, sizeof why, "a quote left open, or more than %d fields",
                          PLOT_MAX_FIELDS);
             if (nf < 0 || row(d, f, nf, col, why, sizeof why)) {
-                snprintf(err, errlen, "%s:%d: %s", path, lineno, why);
+                snprintf(err, errlen, "%s:%d: %s", path, at, why);
                 rc = -1;
             }
         }
