@@ -26,6 +26,7 @@
 #include <sys/stat.h>
 
 #include "experiments/exp_int.h"
+#include "io/csv.h"
 #include "io/gnuplot.h"
 #include "io/infile.h"
 #include "io/outfile.h"
@@ -64,31 +65,17 @@ static void from_run(exp_t2 *t, fig_data *d) {
             }
 }
 
-/* A number of a Table 2 cell: all of the text, finite, not negative. */
-static int cell_number(const char *text, double *v) {
-    char *end;
-    errno = 0;
-    *v = strtod(text, &end);
-    return !*text || *end || errno || !isfinite(*v) || *v < 0 ? -1 : 0;
-}
-
 /* One CSV line (NUL-terminated, no newline) into d: a cell of Table 2,
  * given once, "yes" with its four numbers (a positive rate and frame) or
  * "no" with none. 0, or -1 with what is wrong, naming the value, in why. */
 static int csv_line(char *line, fig_data *d, bool seen[][EXP_T2_NSCHEMES][EXP_PAPER_NPROCS],
                     char *why, size_t whylen) {
     static const char *const number_names[4] = {"tri_per_s", "frame_s", "render_s", "compose_s"};
-    char *f[8];
-    int n = 0;
-    for (char *p = line; n < 8; n++) {
-        f[n] = p;
-        char *comma = strchr(p, ',');
-        if (!comma) {
-            n++;
-            break;
-        }
-        *comma = '\0';
-        p = comma + 1;
+    char *f[32];
+    int n = io_csv_split(line, f, 32);
+    if (n < 0) {
+        snprintf(why, whylen, "a quote left open, or more than 32 fields");
+        return -1;
     }
     if (n < 8) {
         snprintf(why, whylen,
@@ -124,7 +111,7 @@ static int csv_line(char *line, fig_data *d, bool seen[][EXP_T2_NSCHEMES][EXP_PA
                      number_names[k], f[3 + k]);
             return -1;
         }
-        if (fits && (cell_number(f[3 + k], &v[k]) || (k < 2 && v[k] <= 0))) {
+        if (fits && (io_csv_read_number(f[3 + k], &v[k]) || (k < 2 && v[k] <= 0))) {
             snprintf(why, whylen, "%s '%.40s': expected a finite number %s", number_names[k],
                      f[3 + k], k < 2 ? "above 0 (the cell fits)" : "of 0 or more");
             return -1;
@@ -147,23 +134,21 @@ static int from_csv(const char *path, fig_data *d, char *err, size_t errlen) {
     static bool seen[EXP_T2_NSCENES][EXP_T2_NSCHEMES][EXP_PAPER_NPROCS];
     memset(seen, 0, sizeof seen);
     static const char header[] = "scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits";
-    int lineno = 0, rows = 0, rc = 0;
-    for (char *line = text; !rc && *line;) {
-        char *end = line + strcspn(line, "\r\n");
-        char *next = *end == '\r' && end[1] == '\n' ? end + 2 : *end ? end + 1 : end;
-        *end = '\0';
-        lineno++;
+    int lineno = 0, rows = 0, rc = 0, lines;
+    char *cursor = text, *line;
+    while (!rc && (line = io_csv_next(&cursor, &lines))) {
+        int at = lineno + 1; /* the record's first line, for messages */
+        lineno += lines;
         char why[256];
-        if (lineno == 1 && strncmp(line, header, sizeof header - 1)) {
+        if (at == 1 && strncmp(line, header, sizeof header - 1)) {
             snprintf(err, errlen, "%s:1: expected the header of `deltasim table2 --csv`", path);
             rc = -1;
-        } else if (lineno > 1 && *line && csv_line(line, d, seen, why, sizeof why)) {
-            snprintf(err, errlen, "%s:%d: %s", path, lineno, why);
+        } else if (at > 1 && *line && csv_line(line, d, seen, why, sizeof why)) {
+            snprintf(err, errlen, "%s:%d: %s", path, at, why);
             rc = -1;
-        } else if (lineno > 1 && *line) {
+        } else if (at > 1 && *line) {
             rows++;
         }
-        line = next;
     }
     free(text);
     if (!rc && rows != EXP_T2_NCELLS) {

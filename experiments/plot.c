@@ -18,6 +18,7 @@
 #include <sys/stat.h>
 
 #include "experiments/exp_int.h"
+#include "io/csv.h"
 #include "io/gnuplot.h"
 #include "io/infile.h"
 #include "io/outfile.h"
@@ -61,57 +62,11 @@ int exp_plot_y_parse(const char *name, exp_plot_y *y) {
     return -1;
 }
 
-/* Split a CSV line in place into at most PLOT_MAX_FIELDS fields (RFC 4180
- * quotes: "" inside a quoted field is one quote). How many, or -1 when a
- * quote is left open or there are too many. */
-static int split_csv(char *line, char **field) {
-    int n = 0;
-    char *p = line;
-    for (;;) {
-        if (n == PLOT_MAX_FIELDS) return -1;
-        char *out = p;
-        field[n++] = out;
-        if (*p == '"') {
-            for (p++;; p++) {
-                if (!*p) return -1;
-                if (*p == '"' && p[1] == '"') *out++ = *p++;
-                else if (*p == '"') break;
-                else *out++ = *p;
-            }
-            p++;
-            if (*p && *p != ',') return -1;
-        } else {
-            while (*p && *p != ',') *out++ = *p++;
-        }
-        char next = *p;
-        *out = '\0';
-        if (!next) return n;
-        p++;
-    }
-}
-
-/* The end of the CSV record starting at p: its first line break outside
- * quotes, or its terminating NUL. */
-static char *record_end(char *p) {
-    bool quoted = false;
-    for (; *p; p++)
-        if (*p == '"') quoted = !quoted;
-        else if (*p == '\n' && !quoted) break;
-    return p;
-}
-
 /* The index of column `name` in the header, or -1. */
 static int column(char **head, int n, const char *name) {
     for (int i = 0; i < n; i++)
         if (!strcmp(head[i], name)) return i;
     return -1;
-}
-
-/* A number cell: all of the text, finite, 0 or more. */
-static int number(const char *text, double *v) {
-    char *end;
-    *v = strtod(text, &end);
-    return !*text || *end || !isfinite(*v) || *v < 0 ? -1 : 0;
 }
 
 /* The series of (scene, scheme, machine), made when new; NULL when full. */
@@ -160,7 +115,7 @@ static int row(plot_data *d, char **f, int nf, const int *col, char *why, size_t
     double *dest[3] = {&s->rate[i], &s->frame_s[i], &s->compose_s[i]};
     int which[3] = {col[3], col[4], col[6]};
     for (int k = 0; k < 3; k++)
-        if (number(f[which[k]], dest[k]) || (k < 2 && *dest[k] <= 0))
+        if (io_csv_read_number(f[which[k]], dest[k]) || (k < 2 && *dest[k] <= 0))
             return snprintf(why, whylen, "%s '%.40s': expected a number above 0", names[k],
                             f[which[k]]),
                    -1;
@@ -178,17 +133,15 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
                                         "render_s", "compose_s", "fits",  "machine"};
     int col[9], lineno = 0, rc = 0;
     char *head[PLOT_MAX_FIELDS], *f[PLOT_MAX_FIELDS], why[256];
-    for (char *line = text; !rc && *line;) {
-        char *nl = record_end(line), *next = *nl ? nl + 1 : nl;
-        int lines = 1; /* a quoted field may hold line breaks (RFC 4180) */
-        for (char *c = line; c < nl; c++) lines += *c == '\n';
-        *nl = '\0';
+    char *cursor = text, *line;
+    int lines;
+    while (!rc && (line = io_csv_next(&cursor, &lines))) {
         int at = lineno + 1; /* the record's first line, for messages */
         lineno += lines;
         /* a header starts the file, and may start it again: the CSVs of
          * several sweeps concatenated draw as one plot */
         if (at == 1 || !strncmp(line, "scene,scheme,procs,", 19)) {
-            int nh = split_csv(line, head);
+            int nh = io_csv_split(line, head, PLOT_MAX_FIELDS);
             for (int k = 0; k < 9 && nh > 0; k++)
                 if ((col[k] = column(head, nh, need[k])) < 0 && k < 8) nh = -1;
             if (nh < 0) {
@@ -199,7 +152,7 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
                 rc = -1;
             }
         } else if (*line) {
-            int nf = split_csv(line, f);
+            int nf = io_csv_split(line, f, PLOT_MAX_FIELDS);
             if (nf < 0)
                 snprintf(why, sizeof why, "a quote left open, or more than %d fields",
                          PLOT_MAX_FIELDS);
@@ -208,7 +161,6 @@ static int read_csv(const char *path, plot_data *d, char *err, size_t errlen) {
                 rc = -1;
             }
         }
-        line = next;
     }
     free(text);
     if (!rc && d->n == 0) {

@@ -1,6 +1,9 @@
 /* csv.c: CSV fields (csv.h). */
 #include "io/csv.h"
 
+#include <errno.h>
+#include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,4 +31,53 @@ void io_csv_number(FILE *f, double v) {
         if (strtod(text, NULL) == v) break;
     }
     fputs(text, f);
+}
+
+/* See csv.h. */
+char *io_csv_next(char **p, int *lines) {
+    char *start = *p, *c = start;
+    if (!*start) return NULL;
+    bool quoted = false;
+    *lines = 1;
+    for (; *c && (quoted || *c != '\n'); c++) {
+        if (*c == '"') quoted = !quoted;
+        *lines += *c == '\n';
+    }
+    *p = *c ? c + 1 : c;
+    *c = '\0';
+    return start;
+}
+
+/* See csv.h. */
+int io_csv_split(char *record, char **field, int max) {
+    int n = 0;
+    for (char *p = record;;) {
+        if (n == max) return -1;
+        char *out = p;
+        field[n++] = out;
+        if (*p == '"') {
+            for (p++;; p++) {
+                if (!*p) return -1;
+                if (*p == '"' && p[1] == '"') *out++ = *p++;
+                else if (*p == '"') break;
+                else *out++ = *p;
+            }
+            p++;
+            if (*p && *p != ',') return -1;
+        } else {
+            while (*p && *p != ',') *out++ = *p++;
+        }
+        char next = *p;
+        *out = '\0';
+        if (!next) return n;
+        p++;
+    }
+}
+
+/* See csv.h. */
+int io_csv_read_number(const char *text, double *v) {
+    char *end;
+    errno = 0;
+    *v = strtod(text, &end);
+    return !*text || *end || errno || !isfinite(*v) || *v < 0 ? -1 : 0;
 }

@@ -13,4 +13,19 @@ void io_csv_field(FILE *f, const char *s);
  * For a NaN or an infinity, what printf writes. */
 void io_csv_number(FILE *f, double v);
 
+/* Reading, in place, a CSV text whose lines end in "\n" (io_read_file's
+ * text mode). The record starting at *p, NUL-terminated where its line
+ * break was (a quoted field may hold line breaks, RFC 4180), *p moved past
+ * it and *lines the lines it spanned; NULL at the end of the text. */
+char *io_csv_next(char **p, int *lines);
+
+/* Split a record in place into at most max fields, quotes taken off and
+ * "" inside them made one quote. How many, or -1 when a quote is left
+ * open, text follows a closing quote, or there are more than max. */
+int io_csv_split(char *record, char **field, int max);
+
+/* A number field: all of the text, finite and in range (strtod), 0 or
+ * more, into *v. 0, or -1. */
+int io_csv_read_number(const char *text, double *v);
+
 #endif

@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/csv.h"
 #include "io/gnuplot.h"
 #include "io/infile.h"
 #include "io/outfile.h"
@@ -304,4 +305,43 @@ Test(io, a_signal_runs_the_cleanups_and_ends_by_the_signal, .init = setup, .fini
     waitpid(pid, &status, 0);
     cr_assert(WIFEXITED(status) && WEXITSTATUS(status) == 7, "an ignored SIGTERM ended it");
     cr_assert_eq(access(first, F_OK), 0);
+}
+
+Test(io, csv_records_fields_and_numbers_read_back) {
+    char text[] = "a,\"b,\"\"c\"\"\",3\n\"two\nlines\",x\n\n,\n";
+    char *cursor = text, *rec, *f[4];
+    int lines;
+    rec = io_csv_next(&cursor, &lines);
+    cr_assert_eq(lines, 1);
+    cr_assert_eq(io_csv_split(rec, f, 4), 3);
+    cr_assert_str_eq(f[1], "b,\"c\"", "a quoted comma and doubled quotes");
+    rec = io_csv_next(&cursor, &lines);
+    cr_assert_eq(lines, 2, "a quoted line break keeps the record whole");
+    cr_assert_eq(io_csv_split(rec, f, 4), 2);
+    cr_assert_str_eq(f[0], "two\nlines");
+    rec = io_csv_next(&cursor, &lines);
+    cr_assert_str_eq(rec, "", "an empty line is an empty record");
+    rec = io_csv_next(&cursor, &lines);
+    cr_assert_eq(io_csv_split(rec, f, 4), 2, "two empty fields");
+    cr_assert_null(io_csv_next(&cursor, &lines), "the end");
+    char open[] = "\"never closed", after[] = "\"x\"y", many[] = "1,2,3";
+    cr_assert_eq(io_csv_split(open, f, 4), -1);
+    cr_assert_eq(io_csv_split(after, f, 4), -1);
+    cr_assert_eq(io_csv_split(many, f, 2), -1);
+    double v;
+    cr_assert_eq(io_csv_read_number("1.490398085875", &v), 0);
+    cr_assert_eq(v, 1.490398085875);
+    static const char *const bad[] = {"", "nan", "inf", "-1", "1x", "1e999", "1e-400"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        cr_assert_eq(io_csv_read_number(bad[i], &v), -1, "'%s' taken", bad[i]);
+    /* the writer's shortest form reads back as the same double */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    io_csv_number(m, 0.1 + 0.2);
+    fclose(m);
+    cr_assert_eq(io_csv_read_number(buf, &v), 0);
+    cr_assert_eq(v, 0.1 + 0.2, "%s", buf);
+    cr_assert_str_eq(buf, "0.30000000000000004");
+    free(buf);
 }
