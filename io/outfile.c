@@ -74,6 +74,16 @@ static int make_temp(io_out *o, const char *base) {
     return 0;
 }
 
+/* Whether path is standard output: "-", /dev/stdout, or the file it is
+ * redirected to by another name (a character device such as /dev/null
+ * is no one's). */
+static bool is_stdout(const char *path) {
+    struct stat st, out;
+    return !strcmp(path, "-") || !strcmp(path, "/dev/stdout") ||
+           (stat(path, &st) == 0 && fstat(STDOUT_FILENO, &out) == 0 && out.st_dev == st.st_dev &&
+            out.st_ino == st.st_ino && !S_ISCHR(st.st_mode));
+}
+
 /* See outfile.h. */
 int io_out_open(io_out *o, const char *path, char *err, size_t errlen) {
     memset(o, 0, sizeof *o);
@@ -82,14 +92,10 @@ int io_out_open(io_out *o, const char *path, char *err, size_t errlen) {
     struct stat st;
     bool exists = stat(path, &st) == 0;
     if (!exists && errno != ENOENT) return fail(err, errlen, path, "cannot write", errno);
-    o->to_stdout = !strcmp(path, "-");
+    /* standard output by any name (its regular file reached through
+     * /proc/self/fd/1 too): the descriptor itself, written in place */
+    o->to_stdout = is_stdout(path);
     o->in_place = o->to_stdout || (exists && !S_ISREG(st.st_mode));
-    /* a regular file reached through /dev/stdout or /proc/self/fd/N: the
-     * descriptor's own file, written in place */
-    struct stat out;
-    if (exists && S_ISREG(st.st_mode) && fstat(STDOUT_FILENO, &out) == 0 &&
-        out.st_dev == st.st_dev && out.st_ino == st.st_ino)
-        o->in_place = o->to_stdout = true;
     int e;
     if (o->in_place) {
         snprintf(o->target, sizeof o->target, "%s", path);
@@ -224,16 +230,6 @@ static bool place_of(const char *path, out_place *pl) {
     pl->dev = st.st_dev;
     pl->ino = st.st_ino;
     return true;
-}
-
-/* Whether path is standard output: "-", /dev/stdout, or the file it is
- * redirected to by another name (a character device such as /dev/null
- * is no one's). */
-static bool is_stdout(const char *path) {
-    struct stat st, out;
-    return !strcmp(path, "-") || !strcmp(path, "/dev/stdout") ||
-           (stat(path, &st) == 0 && fstat(STDOUT_FILENO, &out) == 0 && out.st_dev == st.st_dev &&
-            out.st_ino == st.st_ino && !S_ISCHR(st.st_mode));
 }
 
 /* See outfile.h. */
