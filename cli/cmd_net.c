@@ -75,6 +75,7 @@ static void print_exchange(const machine_config *mc, int rows, int cols, uint64_
 
 /* Run `deltasim net`; exit status per cli.h. */
 int cmd_net(int argc, char **argv) {
+    if (argc > 1 && !strcmp(argv[1], "traffic")) return cmd_net_traffic(argc - 1, argv + 1);
     const char *test = NULL, *sizes_text = NULL, *mesh = NULL;
     cli_machine_opts mo = {0};
     int hops = 1, procs = 0, bytes = 32768;
@@ -91,7 +92,7 @@ int cmd_net(int argc, char **argv) {
         CLI_END};
     const cli_opt machine_opts[] = {CLI_MACHINE_OPTS(&mo), CLI_END};
     const cli_group groups[] = {{"net", own}, {"machine", machine_opts}, {NULL, NULL}};
-    const cli_spec spec = {"net", "pingpong|exchange", &test,
+    const cli_spec spec = {"net", "pingpong|exchange|traffic", &test,
                            "pingpong: one-way NX time by size; exchange: row then column "
                            "all-to-all",
                            groups};

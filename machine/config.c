@@ -58,6 +58,11 @@ static const key_def keys[] = {
     {"network", "ejection_bandwidth", K_U64, OFF(net.ejection_bandwidth), false},
     {"network", "packet_bytes", K_U64, OFF(net.packet_bytes), true},
     {"network", "header_bytes", K_U64, OFF(net.header_bytes), true},
+    {"network", "flit_bytes", K_U64, OFF(net.flit_bytes), false},
+    {"network", "buffer_flits", K_U64, OFF(net.buffer_flits), false},
+    {"network", "virtual_channels", K_INT, OFF(net.virtual_channels), false},
+    {"network", "interface_delay_ps", K_PS, OFF(net.interface_delay_ps), true},
+    {"network", "lane_reuse_ps", K_PS, OFF(net.lane_reuse_ps), true},
     {"nx", "send_overhead_cycles", K_CYCLES, OFF(nx.send_overhead), false},
     {"nx", "send_byte_cycles", K_CYCLES, OFF(nx.send_byte), true},
     {"nx", "recv_overhead_cycles", K_CYCLES, OFF(nx.recv_overhead), false},
@@ -366,8 +371,16 @@ static int handler(void *user, const char *section, const char *key, const char 
     return 1;
 }
 
-/* Checks that need several keys: shapes against the mesh, the reserve and
- * the program against the node memory. */
+/* The line key `key` was given on (keys are unique across sections). */
+static int key_line_of(const parse_state *st, const char *key) {
+    size_t k;
+    for (k = 0; strcmp(keys[k].key, key); k++) {}
+    return st->key_line[k];
+}
+
+/* Checks that need several keys or a bound of their own: shapes against
+ * the mesh, lanes, buffers, the reserve and the program against the node
+ * memory. */
 static void check_relations(parse_state *st) {
     machine_config *cfg = st->cfg;
     uint64_t nodes = (uint64_t)cfg->mesh.rows * (uint64_t)cfg->mesh.cols;
@@ -387,6 +400,20 @@ static void check_relations(parse_state *st) {
                     s->procs, s->rows, s->cols, cfg->mesh.rows, cfg->mesh.cols);
             return;
         }
+    }
+    if (cfg->net.virtual_channels > MACHINE_MAX_LANES) {
+        fail_at(st, key_line_of(st, "virtual_channels"),
+                "[network] virtual_channels: %d, more than %d", cfg->net.virtual_channels,
+                MACHINE_MAX_LANES);
+        return;
+    }
+    /* both are below 10^15: the product is checked before any use */
+    if ((unsigned __int128)cfg->net.flit_bytes * cfg->net.buffer_flits > LIMIT_U64) {
+        fail_at(st, key_line_of(st, "buffer_flits"),
+                "[network] buffer_flits: %" PRIu64 " flits of %" PRIu64
+                " bytes is more than %llu bytes",
+                cfg->net.buffer_flits, cfg->net.flit_bytes, LIMIT_U64);
+        return;
     }
     /* both are below 10^15, so the sum cannot wrap */
     if (cfg->mem.reserve_bytes + cfg->mem.program_bytes >= cfg->mem.node_bytes) {

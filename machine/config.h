@@ -26,6 +26,8 @@ typedef uint64_t machine_mcycles;
 #define MACHINE_MAX_SHAPES 64 /* [partitions] entries                  */
 /* Nodes of a mesh at most: every count of nodes and channels fits an int. */
 #define MACHINE_MAX_NODES (1 << 24)
+/* Virtual channels per physical channel, at most. */
+#define MACHINE_MAX_LANES 64
 /* Bytes of a machine file at most: one is a page of text. */
 #define MACHINE_FILE_MAX_BYTES (1 << 20)
 #define MACHINE_NAME_MAX       96   /* [machine] name, as the file gives it  */
@@ -88,6 +90,11 @@ typedef struct machine_config {
         uint64_t ejection_bandwidth;  /* bytes/s, router -> node           */
         uint64_t packet_bytes;        /* payload per worm; 0 = one worm    */
         uint64_t header_bytes;        /* added to every worm on the wire   */
+        uint64_t flit_bytes;          /* the unit of flow control          */
+        uint64_t buffer_flits;        /* per channel and virtual channel   */
+        int virtual_channels;         /* lanes per physical channel        */
+        sim_time interface_delay_ps;  /* at each end: node <-> router      */
+        sim_time lane_reuse_ps;       /* a tail's crossing to the next     */
     } net;
 
     struct { /* [nx] software, charged to the CPU */

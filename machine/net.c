@@ -1,12 +1,14 @@
-/* net.c: wormhole channels, worms and their events (model in net.h).
+/* net.c: wormhole channels, lanes, worms and their events (model in net.h).
  *
- * Each channel has at most one holder whose release time is not yet known,
- * or none and a time `free_at` from which it is free. Release times become
- * known all at once, when a worm's header takes its ejection channel, so a
- * header that finds a channel with a known release simply books it from
- * that time on, and one that finds it held waits in the channel's FIFO
- * until the holder's release is known. Grants are processed from a work
- * list, never by recursion, so chains of waiting worms cost no stack.
+ * Each lane (a virtual channel of a physical channel) has at most one
+ * holder whose release time is not yet known, or none and a time `free_at`
+ * from which it is free. A worm's release time on a channel becomes known
+ * as soon as its header has taken every channel whose buffers the worm
+ * could still need (net.h's window), so a header that finds a lane with a
+ * known release simply books it from that time on, and one that finds
+ * every lane held waits in the channel's FIFO until a holder's release is
+ * known. Grants are processed from a work list, never by recursion, so
+ * chains of waiting worms cost no stack.
  */
 #include "machine/net.h"
 #include "machine/pool.h"
@@ -24,25 +26,51 @@ struct worm {
     worm *next_grant;  /* in the network's work list                */
     sim_time req_at;   /* when its header asked for route[k]        */
     sim_time grant_at; /* when it got route[k]                      */
+    sim_time stream;   /* S: the worm at the bottleneck bandwidth   */
+    sim_time last_rel; /* release of channel released - 1           */
     uint64_t wire;     /* bytes on the wire, header included        */
     int k;             /* index in the route of the channel it wants or holds */
+    int released;      /* channels [0, released) have their release */
+    int window;        /* nmax: further channels whose buffers it may fill */
+    bool behind;       /* its header waits behind another's tail    */
+    int dq_head, dq_tail;
+    /* per route index, in the flow's block: */
+    sim_time *grant;     /* G_k, when the header took route[k]        */
+    int *dq;             /* window maximum: indices, values decreasing */
+    unsigned char *lane; /* lane held on route[k]                   */
 };
 
 /* One transfer's private part: its route and its worms. */
 struct flow {
     net_transfer *t;
     uint64_t stream_bw; /* bottleneck bandwidth, bytes/s             */
-    sim_time last_release0;
-    int len; /* channels in the route: hops + 2           */
+    sim_time flit_ps;   /* one flit at stream_bw                     */
+    sim_time buffer_ps; /* one lane's buffer at stream_bw            */
+    sim_time injected_max, delivered_max;
+    int to_inject, to_deliver; /* worms whose tail has not yet ...  */
+    int len;                   /* channels in the route: hops + 2           */
     int *route;
     worm *worms;
+    flow *heap_prev, *heap_next; /* malloc()ed flows in flight       */
 };
 
+/* A lane passes from worm to worm when a tail has crossed its link (net.h):
+ * the next header may enter its buffer behind that tail, but leaves it
+ * only after the tail has. */
+typedef struct lane {
+    worm *holder;      /* granted it, its tail's crossing not known */
+    sim_time free_at;  /* free from then on, when holder == NULL     */
+    sim_time acq_at;   /* when the current holder got it            */
+    worm *drainer;     /* has its tail in the buffer, leaving unknown */
+    worm *follower;    /* holds it behind the drainer's tail         */
+    sim_time drain_at; /* the last tail left the buffer then         */
+    sim_time pending;  /* the follower's crossing, waiting for the
+                          drainer (-1: none)                         */
+} lane;
+
 typedef struct channel {
-    worm *holder;     /* holds it, release not known yet           */
-    sim_time free_at; /* free from then on, when holder == NULL     */
-    sim_time acq_at;  /* when the current holder got it            */
     worm *wait_head, *wait_tail;
+    sim_time link_free_at; /* the last released tail passed then     */
     net_channel_stats st;
 } channel;
 
@@ -53,13 +81,16 @@ struct net {
     sim_engine *eng;
     machine_config cfg;
     mesh m;
+    int lanes_per; /* virtual channels per channel              */
     channel *ch;
+    lane *lanes; /* lanes_per per channel                     */
     worm *grant_head, *grant_tail;
     bool granting;
     net_totals tot;
     uint64_t in_flight;
     pool flows[POOLED_LENS]; /* one-packet flows by route length (size 0:
                                 not used yet) */
+    flow *heap_flows;        /* the others in flight, to free at the end */
 };
 
 static void process_grants(net *n);
@@ -67,62 +98,93 @@ static void process_grants(net *n);
 /* Build the channel table for the partition. */
 net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) {
     if (rows <= 0 || cols <= 0 || rows > cfg->mesh.rows || cols > cfg->mesh.cols) return NULL;
+    if (cfg->net.virtual_channels < 1 || cfg->net.virtual_channels > MACHINE_MAX_LANES) return NULL;
     net *n = calloc(1, sizeof *n);
     if (!n) return NULL;
     n->eng = eng;
     n->cfg = *cfg;
     n->m = (mesh){rows, cols};
-    n->ch = calloc((size_t)mesh_channels(&n->m), sizeof *n->ch);
-    if (!n->ch) {
+    n->lanes_per = cfg->net.virtual_channels;
+    size_t nch = (size_t)mesh_channels(&n->m);
+    n->ch = calloc(nch, sizeof *n->ch);
+    n->lanes = calloc(nch * (size_t)n->lanes_per, sizeof *n->lanes);
+    if (!n->ch || !n->lanes) {
+        free(n->ch);
+        free(n->lanes);
         free(n);
         return NULL;
     }
+    for (size_t i = 0; i < nch * (size_t)n->lanes_per; i++) n->lanes[i].pending = -1;
     return n;
 }
 
-/* Free everything: one-packet flows still in flight go with their pools,
- * longer ones are lost with their worms (the engine that still holds
- * events for them must not be run again). */
+/* Free everything, flows still in flight too (the engine that still
+ * holds events for them must not be run again). */
 void net_destroy(net *n) {
     if (!n) return;
+    while (n->heap_flows) {
+        flow *f = n->heap_flows;
+        n->heap_flows = f->heap_next;
+        free(f);
+    }
     for (int len = 0; len < POOLED_LENS; len++)
         if (n->flows[len].size) pool_free(&n->flows[len]);
+    free(n->lanes);
     free(n->ch);
     free(n);
 }
 
-/* Mesh channels crossed by the header after it took route index k. */
-static int links_after(int k, int hops) {
-    if (k == 0) return hops;
-    return k <= hops ? hops + 1 - k : 0;
+/* Delay paid once route index k is held, before asking for k+1: the
+ * network interface's at the injection channel, the router's at each mesh
+ * channel, nothing at the ejection channel. */
+static sim_time step_delay(const net *n, int len, int k) {
+    if (k == 0) return n->cfg.net.interface_delay_ps;
+    return k <= len - 2 ? n->cfg.net.router_delay_ps : 0;
 }
 
-/* Router delay paid once route index k is held, before asking for k+1:
- * the mesh channels are crossed, the injection channel is not. */
-static sim_time step_delay(const net *n, const flow *f, int k) {
-    return (k >= 1 && k <= f->len - 2) ? n->cfg.net.router_delay_ps : 0;
-}
-
-/* Give channel `c` to worm w from time `at`; its next step runs from the
- * work list. */
-static void take(net *n, channel *c, worm *w, sim_time at) {
-    c->holder = w;
-    c->acq_at = at;
-    c->st.wait_ps += at - w->req_at;
-    w->grant_at = at;
+/* Put w on the work list: its next step runs from there. */
+static void queue_grant(net *n, worm *w) {
     w->next_grant = NULL;
     if (n->grant_tail) n->grant_tail->next_grant = w;
     else n->grant_head = w;
     n->grant_tail = w;
 }
 
-/* The header of w asks for route[w->k] now. */
+/* Lane v of channel id. */
+static lane *lane_of(net *n, int id, int v) {
+    return &n->lanes[(size_t)id * (size_t)n->lanes_per + (size_t)v];
+}
+
+/* Give lane v of channel c to worm w from time `at`: it drains the
+ * buffer next, at once or behind the tail still in it. */
+static void take(net *n, channel *c, int v, worm *w, sim_time at) {
+    lane *l = lane_of(n, (int)(c - n->ch), v);
+    l->holder = w;
+    l->acq_at = at;
+    if (!l->drainer) l->drainer = w;
+    else l->follower = w;
+    c->st.wait_ps += at - w->req_at;
+    w->grant_at = at;
+    w->lane[w->k] = (unsigned char)v;
+    queue_grant(n, w);
+}
+
+/* The header of w asks for route[w->k] now: the free lane that frees
+ * first (the lowest at a tie), else the channel's FIFO. A lane is only
+ * ever free while the FIFO is empty (a release hands it to the head). */
 static void request(net *n, worm *w) {
     channel *c = &n->ch[w->f->route[w->k]];
     w->req_at = sim_now(n->eng);
-    if (!c->holder && !c->wait_head) {
-        take(n, c, w, c->free_at > w->req_at ? c->free_at : w->req_at);
-        return;
+    if (!c->wait_head) {
+        const lane *ls = &n->lanes[(size_t)(c - n->ch) * (size_t)n->lanes_per];
+        int best = -1;
+        for (int v = 0; v < n->lanes_per; v++)
+            if (!ls[v].holder && (best < 0 || ls[v].free_at < ls[best].free_at)) best = v;
+        if (best >= 0) {
+            sim_time f = ls[best].free_at;
+            take(n, c, best, w, f > w->req_at ? f : w->req_at);
+            return;
+        }
     }
     w->next_wait = NULL;
     if (c->wait_tail) c->wait_tail->next_wait = w;
@@ -146,9 +208,13 @@ static void ev_injected(sim_engine *eng, void *arg, uint64_t data) {
     if (t->injected) t->injected(t, t->injected_at);
 }
 
-/* Bytes of a flow of `len` channels and `count` worms. */
+/* Bytes of a flow of `len` channels and `count` worms: the flow, the
+ * route, the worms, then per worm its grants, window and lanes. */
 static size_t flow_bytes(int len, int count) {
-    return sizeof(flow) + (size_t)len * sizeof(int) + (size_t)count * sizeof(worm);
+    size_t per_worm = sizeof(worm) + (size_t)len * (sizeof(sim_time) + sizeof(int) + 1);
+    per_worm = (per_worm + 7) & ~(size_t)7;
+    size_t route = ((size_t)len * sizeof(int) + 7) & ~(size_t)7;
+    return sizeof(flow) + route + (size_t)count * per_worm;
 }
 
 /* A flow of `len` channels and `count` worms: a one-packet flow from the
@@ -161,15 +227,46 @@ static flow *take_flow(net *n, int len, int count) {
         f = pool_take(&n->flows[len]);
     } else {
         f = malloc(flow_bytes(len, count));
+        if (f) {
+            f->heap_prev = NULL;
+            f->heap_next = n->heap_flows;
+            if (n->heap_flows) n->heap_flows->heap_prev = f;
+            n->heap_flows = f;
+        }
     }
     if (!f) sim_no_memory("a worm of %d channels", len);
     return f;
 }
 
+/* Lay a taken flow's parts out in its block. */
+static void carve_flow(flow *f, int len, int count) {
+    char *p = (char *)(f + 1);
+    f->route = (int *)p;
+    p += ((size_t)len * sizeof(int) + 7) & ~(size_t)7;
+    size_t per_worm = sizeof(worm) + (size_t)len * (sizeof(sim_time) + sizeof(int) + 1);
+    per_worm = (per_worm + 7) & ~(size_t)7;
+    f->worms = (worm *)p;
+    char *arrays = p + (size_t)count * sizeof(worm);
+    size_t arrays_each = per_worm - sizeof(worm);
+    for (int i = 0; i < count; i++) {
+        worm *w = &f->worms[i];
+        char *a = arrays + (size_t)i * arrays_each;
+        w->grant = (sim_time *)a;
+        w->dq = (int *)(a + (size_t)len * sizeof(sim_time));
+        w->lane = (unsigned char *)(w->dq + len);
+    }
+}
+
 /* Give a finished flow back (to its pool, or to malloc). */
 static void release_flow(net *n, flow *f) {
-    if (f->t->packets == 1 && f->len < POOLED_LENS) pool_give(&n->flows[f->len], f);
-    else free(f);
+    if (f->t->packets == 1 && f->len < POOLED_LENS) {
+        pool_give(&n->flows[f->len], f);
+        return;
+    }
+    if (f->heap_prev) f->heap_prev->heap_next = f->heap_next;
+    else n->heap_flows = f->heap_next;
+    if (f->heap_next) f->heap_next->heap_prev = f->heap_prev;
+    free(f);
 }
 
 /* Event: the last tail reached the destination; the flow is finished. */
@@ -183,44 +280,139 @@ static void ev_delivered(sim_engine *eng, void *arg, uint64_t data) {
     if (t->delivered) t->delivered(t, t->delivered_at);
 }
 
-/* The header of w holds the ejection channel from th: the body streams,
- * every channel gets its release time and passes to its first waiter. */
-static void finish(net *n, worm *w, sim_time th) {
+/* The window's term for T_j: the latest time the tail can leave channel
+ * j's buffer that the grants of channels j+1 .. j+1+window allow (net.h),
+ * from the maximum of G_m - m * buffer at the front of the deque. */
+static sim_time window_term(const flow *f, const worm *w, int j) {
+    int m = w->dq[w->dq_head];
+    return w->grant[m] - (sim_time)(m - j - 1) * f->buffer_ps + w->stream - f->flit_ps;
+}
+
+/* Lane l of channel c is free from `at`: it passes to the FIFO's head. */
+static void free_lane(net *n, channel *c, lane *l, int v, sim_time at) {
+    c->st.busy_ps += at - l->acq_at;
+    l->holder = NULL;
+    l->free_at = at;
+    worm *next = c->wait_head;
+    if (next) {
+        c->wait_head = next->next_wait;
+        if (!c->wait_head) c->wait_tail = NULL;
+        take(n, c, v, next, at);
+    }
+}
+
+/* w's tail has crossed the link of route[j] at `at`: the lane can pass
+ * on, unless the tail before w's is still in its buffer (then it passes
+ * when that one leaves). */
+static void crossed(net *n, worm *w, int j, sim_time at) {
     flow *f = w->f;
-    int hops = f->len - 2;
-    sim_time s = machine_stream_ps(w->wire, f->stream_bw);
-    sim_time d = n->cfg.net.router_delay_ps;
-    for (int k = 0; k < f->len; k++) {
-        channel *c = &n->ch[f->route[k]];
-        assert(c->holder == w);
-        sim_time lag = s - (sim_time)links_after(k, hops) * d;
-        sim_time rel = th + (lag > 0 ? lag : 0);
-        c->st.busy_ps += rel - c->acq_at;
-        c->st.bytes += w->wire;
-        c->st.worms++;
-        c->holder = NULL;
-        c->free_at = rel;
-        if (k == 0) f->last_release0 = rel;
-        worm *next = c->wait_head;
-        if (next) {
-            c->wait_head = next->next_wait;
-            if (!c->wait_head) c->wait_tail = NULL;
-            take(n, c, next, rel);
+    channel *c = &n->ch[f->route[j]];
+    lane *l = lane_of(n, f->route[j], w->lane[j]);
+    assert(l->holder == w);
+    c->st.bytes += w->wire;
+    c->st.worms++;
+    if (j < f->len - 1 && at > c->link_free_at) c->link_free_at = at;
+    if (l->drainer != w) {
+        l->pending = at;
+    } else {
+        if (l->drain_at + f->flit_ps > at) at = l->drain_at + f->flit_ps;
+        at += n->cfg.net.lane_reuse_ps;
+        free_lane(n, c, l, w->lane[j], at);
+    }
+    if (j == 0) {
+        if (at > f->injected_max) f->injected_max = at;
+        if (--f->to_inject == 0) {
+            f->t->injected_at = f->injected_max;
+            sim_schedule(n->eng, f->injected_max, ev_injected, n, (uint64_t)(uintptr_t)f->t);
         }
     }
+}
+
+/* w's tail has left the buffer of route[j] at `at`: the header behind it
+ * may go on. */
+static void drained(net *n, worm *w, int j, sim_time at) {
+    flow *f = w->f;
+    lane *l = lane_of(n, f->route[j], w->lane[j]);
+    assert(l->drainer == w);
+    l->drain_at = at;
+    worm *g = l->follower;
+    l->drainer = g;
+    l->follower = NULL;
+    if (!g) return;
+    if (g->behind) {
+        g->behind = false;
+        sim_time q = g->grant_at + step_delay(n, g->f->len, g->k - 1);
+        if (at + g->f->flit_ps > q) q = at + g->f->flit_ps;
+        sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)g);
+    }
+    if (l->pending >= 0) {
+        sim_time p = l->pending > at + g->f->flit_ps ? l->pending : at + g->f->flit_ps;
+        p += n->cfg.net.lane_reuse_ps;
+        l->pending = -1;
+        free_lane(n, &n->ch[f->route[j]], l, w->lane[j], p);
+    }
+}
+
+/* T_j of w (j = w->released - 1, from -1): when its tail leaves channel
+ * j's buffer (for j = -1: when it is all in the injection channel's; for
+ * the ejection channel: when the node has it). Then it drains channel j
+ * and crosses the link of j + 1 a flit later. */
+static void release(net *n, worm *w, int j) {
+    flow *f = w->f;
+    sim_time t;
+    if (j == f->len - 1) {
+        /* the node takes a flit a cycle: after the worm before */
+        channel *ej = &n->ch[f->route[j]];
+        t = w->grant[j] + w->stream;
+        if (w->last_rel + f->flit_ps > t) t = w->last_rel + f->flit_ps;
+        if (ej->link_free_at + w->stream > t) t = ej->link_free_at + w->stream;
+        ej->link_free_at = t;
+    } else {
+        while (w->dq[w->dq_head] < j + 1) w->dq_head++;
+        t = window_term(f, w, j);
+        if (j >= 0 && w->last_rel + step_delay(n, f->len, j) > t)
+            t = w->last_rel + step_delay(n, f->len, j);
+        /* worms sharing a physical channel cross it one after the other */
+        const channel *next = &n->ch[f->route[j + 1]];
+        if (next->link_free_at + w->stream - f->flit_ps > t)
+            t = next->link_free_at + w->stream - f->flit_ps;
+    }
+    if (t < w->grant_at) t = w->grant_at; /* never before the latest grant */
+    w->last_rel = t;
+    w->released = j + 2;
+    if (j >= 0) drained(n, w, j, t);
+    if (j + 1 < f->len) crossed(n, w, j + 1, t + f->flit_ps);
+}
+
+/* The header of w has just taken route[m]: record the grant in the
+ * window, and work out what it makes known (everything once m is the
+ * ejection channel). w->released - 1 is the next j of T_j. */
+static void advance(net *n, worm *w, int m) {
+    flow *f = w->f;
+    w->grant[m] = w->grant_at;
+    sim_time v = w->grant_at - (sim_time)m * f->buffer_ps;
+    while (w->dq_tail > w->dq_head &&
+           w->grant[w->dq[w->dq_tail - 1]] - (sim_time)w->dq[w->dq_tail - 1] * f->buffer_ps <= v)
+        w->dq_tail--;
+    w->dq[w->dq_tail++] = m;
+    if (m < f->len - 1) {
+        if (m - 1 - w->window >= w->released - 1) release(n, w, w->released - 1);
+        return;
+    }
+    while (w->released - 1 < f->len) release(n, w, w->released - 1);
     n->tot.worms++;
-    if (w == &f->worms[f->t->packets - 1]) {
+    sim_time done = w->last_rel + n->cfg.net.interface_delay_ps;
+    if (done > f->delivered_max) f->delivered_max = done;
+    if (--f->to_deliver == 0) {
         net_transfer *t = f->t;
-        t->injected_at = f->last_release0;
-        t->delivered_at = th + s;
+        t->delivered_at = f->delivered_max;
         n->tot.contention_ps += t->delivered_at - t->start - t->ideal_ps;
-        sim_schedule(n->eng, t->injected_at, ev_injected, n, (uint64_t)(uintptr_t)t);
         sim_schedule(n->eng, t->delivered_at, ev_delivered, n, (uint64_t)(uintptr_t)f);
     }
 }
 
-/* Run the work list: each granted worm either finishes (it got its
- * ejection channel) or moves its header on to ask for the next channel. */
+/* Run the work list: each granted worm records its grant, then, unless it
+ * got its ejection channel, moves its header on to ask for the next one. */
 static void process_grants(net *n) {
     if (n->granting) return;
     n->granting = true;
@@ -229,12 +421,17 @@ static void process_grants(net *n) {
         n->grant_head = w->next_grant;
         if (!n->grant_head) n->grant_tail = NULL;
         flow *f = w->f;
-        if (w->k == f->len - 1) {
-            finish(n, w, w->grant_at);
+        int k = w->k;
+        advance(n, w, k);
+        if (k == f->len - 1) continue;
+        const lane *l = lane_of(n, f->route[k], w->lane[k]);
+        w->k++;
+        if (l->drainer != w) { /* behind another tail: drained() goes on */
+            w->behind = true;
             continue;
         }
-        sim_time q = w->grant_at + step_delay(n, f, w->k);
-        w->k++;
+        sim_time q = w->grant_at + step_delay(n, f->len, k);
+        if (l->drain_at + f->flit_ps > q && l->drain_at > 0) q = l->drain_at + f->flit_ps;
         if (q == sim_now(n->eng)) request(n, w);
         else sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)w);
     }
@@ -260,26 +457,108 @@ static uint64_t packet_payload(const net *n, uint64_t bytes, int i, int count) {
     return i < count - 1 ? pb : bytes - pb * (uint64_t)(count - 1);
 }
 
-/* The bottleneck bandwidth of a route of `hops` mesh channels. */
+/* The bandwidth a worm streams at over `hops` mesh channels: the slowest
+ * channel's, or less when a lane's buffer does not cover a router delay
+ * (a flit can enter a buffer only once the flit a buffer ahead has left
+ * it, a router delay downstream: net.h). */
 static uint64_t bottleneck(const net *n, int hops) {
     uint64_t bw = n->cfg.net.injection_bandwidth;
     if (n->cfg.net.ejection_bandwidth < bw) bw = n->cfg.net.ejection_bandwidth;
     if (hops > 0 && n->cfg.net.channel_bandwidth < bw) bw = n->cfg.net.channel_bandwidth;
+    sim_time d = n->cfg.net.router_delay_ps;
+    uint64_t buf = n->cfg.net.flit_bytes * n->cfg.net.buffer_flits;
+    if (hops > 0 && d > 0 && machine_stream_ps(buf, bw) < d) {
+        unsigned __int128 lim = (unsigned __int128)buf * 1000000000000ull / (uint64_t)d;
+        bw = lim ? (uint64_t)lim : 1;
+    }
     return bw;
 }
 
-/* Closed form on an idle network (net.h). */
+/* Flits of a worm of `wire` bytes, at least one; and its window: the
+ * channels past one it holds whose buffers its other flits can fill,
+ * floor((flits - 1) / buffer_flits). */
+static int worm_window(const net *n, uint64_t wire) {
+    uint64_t fb = n->cfg.net.flit_bytes;
+    uint64_t flits = wire ? (wire + fb - 1) / fb : 1;
+    uint64_t win = (flits - 1) / n->cfg.net.buffer_flits;
+    return win > (uint64_t)INT32_MAX ? INT32_MAX : (int)win;
+}
+
+/* Closed form on an idle network (net.h): the rules of release(),
+ * crossed() and drained() applied in order to the worms of one transfer on
+ * a path of its own, worm i on lane i mod lanes. */
 sim_time net_idle_time(const net *n, int hops, uint64_t bytes, sim_time *injected) {
-    int count = packet_count(n, bytes);
+    enum { SMALL = 48 };
+    int len = hops + 2, count = packet_count(n, bytes), v = n->lanes_per;
     uint64_t bw = bottleneck(n, hops);
-    sim_time hd = (sim_time)hops * n->cfg.net.router_delay_ps;
-    sim_time start = 0, s = 0;
-    for (int i = 0; i < count; i++) {
-        s = machine_stream_ps(packet_payload(n, bytes, i, count) + n->cfg.net.header_bytes, bw);
-        if (i < count - 1) start += s > hd ? s : hd;
+    sim_time flit = machine_stream_ps(n->cfg.net.flit_bytes, bw);
+    sim_time buf = machine_stream_ps(n->cfg.net.flit_bytes * n->cfg.net.buffer_flits, bw);
+    /* per lane, the latest worm's T (tail leaves) and R (lane passes on)
+     * by channel; link[j]: the latest crossing of j (delivery for the
+     * ejection channel); g: this worm's grants */
+    sim_time small[SMALL * 8], *mem = small;
+    size_t need = (size_t)(2 * v + 2) * (size_t)(len + 1);
+    if (need > sizeof small / sizeof *small) {
+        mem = calloc(need, sizeof *mem);
+        if (!mem) sim_no_memory("an idle-time table of %d channels", len);
+    } else {
+        memset(small, 0, sizeof small);
     }
-    if (injected) *injected = start + (s > hd ? s : hd);
-    return start + hd + s;
+    sim_time *tail = mem, *pass = mem + (size_t)v * (size_t)(len + 1);
+    sim_time *link = pass + (size_t)v * (size_t)(len + 1), *g = link + len + 1;
+    sim_time inj = 0, done = 0;
+    for (int i = 0; i < count; i++) {
+        uint64_t wire = packet_payload(n, bytes, i, count) + n->cfg.net.header_bytes;
+        sim_time s = machine_stream_ps(wire, bw);
+        int win = worm_window(n, wire);
+        bool prev = i >= v; /* a worm before on this lane */
+        sim_time *mt = tail + (size_t)(i % v) * (size_t)(len + 1) + 1; /* mt[-1] = T_-1 */
+        sim_time *mr = pass + (size_t)(i % v) * (size_t)(len + 1);
+        for (int k = 0; k < len; k++) {
+            sim_time ask = 0;
+            if (k) {
+                ask = g[k - 1] + step_delay(n, len, k - 1);
+                if (prev && mt[k - 1] + flit > ask) ask = mt[k - 1] + flit;
+            }
+            g[k] = prev && mr[k] > ask ? mr[k] : ask;
+        }
+        sim_time last = 0;
+        for (int j = -1; j < len; j++) {
+            sim_time t;
+            if (j == len - 1) {
+                t = g[j] + s;
+                if (last + flit > t) t = last + flit;
+                if (i > 0 && link[j] + s > t) t = link[j] + s;
+                link[j] = t;
+            } else {
+                t = INT64_MIN;
+                for (int m = j + 1; m < len && m - j - 1 <= win; m++) {
+                    sim_time x = g[m] - (sim_time)(m - j - 1) * buf + s - flit;
+                    if (x > t) t = x;
+                }
+                if (j >= 0 && last + step_delay(n, len, j) > t) t = last + step_delay(n, len, j);
+                if (i > 0 && link[j + 1] + s - flit > t) t = link[j + 1] + s - flit;
+            }
+            sim_time latest = g[win < len - 2 - j ? j + 1 + win : len - 1];
+            if (t < latest) t = latest;
+            sim_time old_t = j + 1 < len ? mt[j + 1] : 0; /* the lane's last drain */
+            last = t;
+            mt[j] = t;
+            if (j + 1 < len) {
+                sim_time r = t + flit;
+                if (prev && old_t + flit > r) r = old_t + flit;
+                r += n->cfg.net.lane_reuse_ps;
+                if (j + 1 < len - 1 && t + flit > link[j + 1]) link[j + 1] = t + flit;
+                mr[j + 1] = r;
+                if (j == -1 && t + flit > inj) inj = t + flit;
+            }
+        }
+        if (last + n->cfg.net.interface_delay_ps > done)
+            done = last + n->cfg.net.interface_delay_ps;
+    }
+    if (mem != small) free(mem);
+    if (injected) *injected = inj;
+    return done;
 }
 
 /* Split the transfer into worms and queue them at the injection channel. */
@@ -288,12 +567,14 @@ void net_send(net *n, net_transfer *t) {
     int len = hops + 2;
     int count = packet_count(n, t->bytes);
     flow *f = take_flow(n, len, count);
-    f->worms = (worm *)(f + 1);
-    f->route = (int *)(f->worms + count);
+    carve_flow(f, len, count);
     f->t = t;
     f->len = len;
     f->stream_bw = bottleneck(n, hops);
-    f->last_release0 = 0;
+    f->flit_ps = machine_stream_ps(n->cfg.net.flit_bytes, f->stream_bw);
+    f->buffer_ps = machine_stream_ps(n->cfg.net.flit_bytes * n->cfg.net.buffer_flits, f->stream_bw);
+    f->injected_max = f->delivered_max = 0;
+    f->to_inject = f->to_deliver = count;
     mesh_route(&n->m, t->src, t->dst, f->route, len);
 
     t->start = sim_now(n->eng);
@@ -308,9 +589,17 @@ void net_send(net *n, net_transfer *t) {
 
     for (int i = 0; i < count; i++) {
         worm *w = &f->worms[i];
+        sim_time *grant = w->grant;
+        int *dq = w->dq;
+        unsigned char *lanes = w->lane;
         memset(w, 0, sizeof *w);
+        w->grant = grant;
+        w->dq = dq;
+        w->lane = lanes;
         w->f = f;
         w->wire = packet_payload(n, t->bytes, i, count) + n->cfg.net.header_bytes;
+        w->stream = machine_stream_ps(w->wire, f->stream_bw);
+        w->window = worm_window(n, w->wire);
         request(n, w);
     }
     process_grants(n);

@@ -1,34 +1,52 @@
-/* net.h: wormhole flow control on an R x C mesh, as discrete events.
+/* net.h: wormhole flow control on an R x C mesh, as discrete events per
+ * hop (docs/machine.md, "The network").
  *
  * A message (a transfer) travels as one worm, or as a train of worms of at
- * most packet_bytes payload each, every worm carrying header_bytes more.
- * A worm's header walks the XY route: it takes the node's injection
- * channel, then each mesh channel, then the destination's ejection channel,
- * paying router_delay_ps for every mesh channel it crosses. A channel held
- * by another worm makes the header wait (FIFO per channel, in the order the
- * headers asked) while it keeps every channel it already holds: that is
- * how contention, head-of-line blocking and hot spots appear. Once the
- * header holds the ejection channel (time Th) the body streams at the
- * bottleneck of the path, min(channel, injection, ejection bandwidth), for
- * S = ceil(wire_bytes * 10^12 / bottleneck) ps, and the tail frees channel
- * k when it has passed it:
- *     release_k = Th + max(0, S - D_k * router_delay)
- * where D_k is the number of mesh channels the header crossed after
- * taking channel k (h for the injection channel and the first mesh channel,
- * h + 1 - k for mesh channel k, 0 for the ejection channel). A worm shorter
- * than its path keeps its upstream channels until its header arrives (the
- * max(0, ...)). The transfer is delivered when the tail of its last worm
- * reaches the destination (Th + S) and injected when that tail has left
- * the source (release_0). The worms of one transfer follow each other
- * through the source's injection channel, so on an idle network
- *     start_i+1 = start_i + max(S_i, h * router_delay)
- *     delivered = start_last + h * router_delay + S_last.
- * Events: one per header step across a mesh channel plus two per transfer;
- * nothing per flit.
+ * most packet_bytes payload each, every worm carrying header_bytes more:
+ * P = ceil(wire_bytes / flit_bytes) flits. A worm's header walks the XY
+ * route: the node's injection channel, each mesh channel, the
+ * destination's ejection channel. Every channel has virtual_channels
+ * lanes, each with a buffer of buffer_flits flits at its far end. The
+ * header takes a lane of a channel (the free one that frees first; when
+ * none is free it waits in the channel's FIFO, in the order headers
+ * asked), at time G_k for route index k, then pays interface_delay_ps
+ * (after the injection channel) or router_delay_ps (after a mesh channel)
+ * before it asks for the next one. The body streams behind it at the
+ * bottleneck bandwidth bw (the slowest of the channels, lowered to
+ * buffer / router delay when a buffer does not cover a hop: a flit enters
+ * a buffer only once the flit a buffer ahead has left it); f is a flit's
+ * time at bw, b a buffer's, S the worm's. The tail leaves channel j's
+ * buffer (j = -1: has all entered the injection channel) at
+ *     T_j = max( max over m = j+1 .. j+1+W of G_m + S - f - (m-j-1) b,
+ *                T_(j-1) + the delay after channel j,
+ *                the previous tail through channel j+1's link + S - f )
+ * with W = floor((P - 1) / buffer_flits): the flits behind a waiting
+ * header fill the buffers ahead of the tail, so a short worm stuck at
+ * channel m holds only the W channels before it and frees the rest; a
+ * worm longer than its path's buffers holds every channel until its
+ * header reaches the ejection channel. The node takes the worm at
+ * T_(L-1) = max(G_(L-1) + S, T_(L-2) + f, the previous delivery there + S)
+ * and it is delivered interface_delay_ps later. T_j is known as soon as
+ * the header holds channel j+1+W (or the ejection channel), so the model
+ * needs no event per flit.
+ * A lane passes on when the tail has crossed its link, R_j = T_(j-1) + f
+ * + lane_reuse_ps (and not before the previous tail has left its buffer):
+ * the next header enters the buffer behind the old tail and leaves it a
+ * flit after it, no sooner than its own router delay. Worms on several
+ * lanes of one channel cross its link one after the other (the third term
+ * of T_j), so lanes let worms pass a blocked one without adding bandwidth.
+ * The transfer is injected when the last tail has crossed the injection
+ * channel (R_0) and delivered when the last worm is. On an idle network a
+ * single worm takes
+ *     delivered - start = 2 * interface_delay + hops * router_delay + S
+ * and its tail leaves the source at S (when the buffers cover the hops);
+ * net_idle_time gives the exact figure for trains.
+ * Events: one per header step across a channel plus two per transfer.
  *
  * XY routing makes every worm take its channels in an order (all X
  * channels, then all Y channels, then the ejection channel) that admits no
- * cycle of waiting worms, so the network itself never deadlocks.
+ * cycle of waiting worms, on any number of lanes, so the network itself
+ * never deadlocks.
  */
 #ifndef MACHINE_NET_H
 #define MACHINE_NET_H

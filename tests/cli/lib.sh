@@ -1,7 +1,13 @@
 # Shared helpers for the command-line tests. Each check appends one line to
 # $RESULTS ("ok NAME" or "FAIL NAME: why"); tests/run-suite.sh counts them.
 # Run standalone, a script prints its own lines to stdout.
-: "${RESULTS:=/dev/stdout}"
+# Standalone, results go to the script's own standard output, kept on fd 3
+# so that a check made while stdout is redirected (into a file being
+# rewritten) still reaches the terminal.
+if [ -z "${RESULTS:-}" ]; then
+    exec 3>&1
+    RESULTS=/dev/fd/3
+fi
 DS=${DS:-./deltasim}
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT

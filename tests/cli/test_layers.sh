@@ -2,7 +2,7 @@
 # test_layers.sh: no #include runs upward, and the program stays thin.
 # Each folder of the library and the program may include only the folders
 # below it (docs/design.md, "Layers"); a folder's own headers are always
-# allowed. cli/ stays under 1,500 lines, 150 a command, 80 a function.
+# allowed. cli/ stays under 2,000 lines, 150 a command, 80 a function.
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
 cd "$here/../.." || exit 1
@@ -42,9 +42,11 @@ for d in */; do
 done
 pass layers_every_folder_placed
 
-# the program stays thin: under 1,500 lines, no command file over 150
+# the program stays thin: under 2,000 lines (a dozen commands of about a
+# hundred lines each, and the shared option parser), no command file over
+# 150
 total=$(cat cli/*.c cli/*.h | wc -l)
-if [ "$total" -lt 1500 ]; then pass cli_under_1500_lines; else fail cli_under_1500_lines "$total lines"; fi
+if [ "$total" -lt 2000 ]; then pass cli_under_2000_lines; else fail cli_under_2000_lines "$total lines"; fi
 long=
 for f in cli/cmd_*.c; do
     n=$(wc -l <"$f")

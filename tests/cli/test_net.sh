@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# test_net.sh: `deltasim net pingpong` and `deltasim net exchange`.
+# test_net.sh: `deltasim net pingpong` and `deltasim net exchange`
+# (`net traffic`: test_traffic.sh).
 # The pingpong times must follow the closed form of the machine file
 # exactly (integer picoseconds, computed here from the file's own values).
 cd "$(dirname "$0")/../.." || exit 1
@@ -43,17 +44,18 @@ closed_form() {
     local pspm=$((1000000000000 / (clock * 1000)))     # ps per thousandth of a cycle
     local send=$(((so + sb * n) * pspm)) recv=$(((ro + rb * n) * pspm))
     local hd=$((h * delay)) np=1 start=0 s=0 i pay
+    local iface=${K[interface_delay_ps]} reuse=${K[lane_reuse_ps]}
     if [ "$pk" -gt 0 ] && [ "$n" -gt "$pk" ]; then np=$(((n + pk - 1) / pk)); fi
     for ((i = 0; i < np; i++)); do
         if [ "$np" -eq 1 ]; then pay=$n
         elif [ "$i" -lt $((np - 1)) ]; then pay=$pk
         else pay=$((n - pk * (np - 1))); fi
         s=$((((pay + hdr) * 1000000000000 + bw - 1) / bw))
-        if [ "$i" -lt $((np - 1)) ]; then
-            if [ "$s" -gt "$hd" ]; then start=$((start + s)); else start=$((start + hd)); fi
-        fi
+        # one lane: a worm follows the one before it by its stream time
+        # and the lane's reuse (machine/net.h)
+        if [ "$i" -lt $((np - 1)) ]; then start=$((start + s + reuse)); fi
     done
-    W=$((send + start + hd + s + recv))
+    W=$((send + start + 2 * iface + hd + s + recv))
 }
 
 # the (bytes time_ps) pairs of a pingpong --json output file

@@ -26,6 +26,8 @@ writers=(
     "plot|plot tests/fixtures/plot-sweep.csv -o @"
     "scene-nff|scene teapot --size 2 --nff-out @"
     "sweep-csv|sweep teapot --size 2 --width 32 --schemes dpfsl --procs 4 --csv @"
+    "traffic-csv|net traffic --mesh 1x2 --load 0.01 --warmup 10 --window 200 --drain 100 --csv @"
+    "traffic-png|net traffic --mesh 1x2 --load 0.01 --warmup 10 --window 200 --drain 100 --png @"
 )
 
 # run_writer SPEC TARGET: the writer's command with TARGET; status in $rc,

@@ -570,7 +570,7 @@ Test(experiments, bands_files_good_and_bad, .init = setup, .fini = teardown) {
     static exp_bands b;
     char err[1024] = "";
     cr_assert_eq(exp_bands_read("machine/bands.ini", &mc, &b, err, sizeof err), 0, "%s", err);
-    cr_expect_eq(b.nkeys, 17);
+    cr_expect_eq(b.nkeys, 20);
     cr_expect_str_eq(b.keys[0].name, "memory.reserve_bytes");
     cr_expect_str_eq(b.keys[0].lo, "1048576");
     cr_expect_str_eq(b.keys[0].hi, "3145728");

@@ -88,8 +88,8 @@ Test(machine_nx, csend_crecv_closed_form) {
                          (long long)want);
             sim_time sw = machine_mcycles_to_ps(&c, c.nx.send_overhead + c.nx.send_byte * sizes[i]);
             sim_time st = machine_stream_ps(sizes[i] + 16, 25000000);
-            sim_time hd = hops[h] * c.net.router_delay_ps;
-            cr_assert_eq(p.send_done, sw + (st > hd ? st : hd), "csend returns at injection");
+            /* the tail has crossed into the router: the hops are ahead */
+            cr_assert_eq(p.send_done, sw + st, "csend returns at injection");
             if (sizes[i] >= 5) cr_assert_eq(memcmp(p.buf, "hello", 5), 0);
             const nx_stats *s0 = nx_node_stats(machine_node(r.m, 0));
             cr_assert_eq(s0->msgs_sent, 1);

@@ -140,8 +140,10 @@ Test(machine_net, idle_closed_form_one_worm) {
             sim_time want = hops[h] * c.net.router_delay_ps + s;
             cr_assert_eq(got, want, "%llu bytes, %d hops: %lld ps, want %lld",
                          (unsigned long long)sizes[i], hops[h], (long long)got, (long long)want);
-            sim_time hd = hops[h] * c.net.router_delay_ps;
-            cr_assert_eq(inj, s > hd ? s : hd);
+            /* the tail has crossed the injection channel once the whole
+             * worm has streamed (its buffers cover the hops behind the
+             * header) */
+            cr_assert_eq(inj, s);
         }
 }
 
@@ -158,10 +160,12 @@ Test(machine_net, idle_closed_form_packets) {
             uint64_t bytes = sizes[i];
             uint64_t np = bytes <= 1024 ? 1 : (bytes + 1023) / 1024;
             sim_time hd = hops[h] * c.net.router_delay_ps, start = 0, s = 0;
+            /* one lane: each worm follows the tail before it, a stream
+             * time later (lanes pass on when a tail has crossed) */
             for (uint64_t p = 0; p < np; p++) {
                 uint64_t pay = np == 1 ? bytes : p < np - 1 ? 1024 : bytes - 1024 * (np - 1);
                 s = (sim_time)(((pay + 16) * 1000000000000ull + 26000000 - 1) / 26000000);
-                if (p < np - 1) start += s > hd ? s : hd;
+                if (p < np - 1) start += s;
             }
             sim_time want = start + hd + s;
             sim_time got = idle_one(&c, 4, 32, 0, hops[h] <= 31 ? hops[h] : 0, bytes, NULL);
@@ -193,7 +197,8 @@ Test(machine_net, shared_channel_serializes) {
     run_offers(eng, n, o, 2);
     sim_time s = machine_stream_ps(10000 + c.net.header_bytes, 25000000);
     sim_time d = c.net.router_delay_ps;
-    /* 1->3 takes (0,1)->(0,2) at 0, before 0->3's header gets there at d */
+    /* 1->3 takes (0,1)->(0,2) at 0, before 0->3's header gets there at d;
+     * its tail has crossed it at s */
     cr_assert_eq(o[1].t.delivered_at, 2 * d + s);
     cr_assert_eq(o[0].t.delivered_at, 2 * s + 2 * d);
     cr_assert_eq(o[0].t.delivered_at - o[1].t.delivered_at, s, "one after the other");
@@ -251,14 +256,17 @@ Test(machine_net, blocked_worm_holds_its_channels) {
         {.t = {.src = 1, .dst = 2, .bytes = 1000}, .at = 2 * SIM_US},
     };
     run_offers(eng, n, o, 3);
-    sim_time d = c.net.router_delay_ps;
+    sim_time d = c.net.router_delay_ps, flit = machine_stream_ps(1, 25000000);
     sim_time sb = machine_stream_ps(100016, 25000000), sa = machine_stream_ps(1016, 25000000);
     cr_assert_eq(o[0].t.delivered_at, d + sb);
+    /* A takes (0,2)->(0,3) when B's tail has crossed it (sb), node 3's
+     * ejection a hop later, when B's tail has crossed that */
     cr_assert_eq(o[1].t.delivered_at, d + sb + sa, "A streams once B has left the ejection");
-    /* C needs (0,1)->(0,2), held by A until A's tail passes it */
-    sim_time a_th = d + sb;
-    sim_time rel = a_th + sa - 2 * d; /* D = 2 for A's second mesh channel */
-    cr_assert_eq(o[2].t.delivered_at, rel + d + sa);
+    /* C needs (0,1)->(0,2), held by A, longer than the buffers of its
+     * path, until A's tail leaves its buffer (sb + sa - flit); C's
+     * header, right behind it, goes on a flit later */
+    sim_time rel = sb + sa - flit;
+    cr_assert_eq(o[2].t.delivered_at, rel + flit + sa);
     net_destroy(n);
     sim_destroy(eng);
 }
@@ -302,4 +310,112 @@ Test(machine_net, random_heavy_traffic_completes_and_conserves_bytes) {
     free(o);
     net_destroy(n);
     sim_destroy(eng);
+}
+
+/* ---- buffers, lanes, interfaces (net.h) ------------------------------- */
+
+/* The BookSim2 reference file: one-byte flits, 8-flit buffers, one lane,
+ * interface delays and lane reuse. */
+static machine_config load_booksim(void) {
+    machine_config c;
+    char err[512] = "";
+    cr_assert_eq(machine_config_load("machine/booksim-mesh16.ini", &c, err, sizeof err), 0, "%s",
+                 err);
+    return c;
+}
+
+Test(machine_net, zero_load_is_interfaces_hops_and_stream) {
+    machine_config c = load_booksim();
+    sim_time cyc = machine_stream_ps(1, c.net.channel_bandwidth);
+    cr_assert_eq(c.net.router_delay_ps, 5 * cyc);
+    const uint64_t sizes[] = {1, 16, 64, 1000};
+    for (size_t i = 0; i < sizeof sizes / sizeof *sizes; i++)
+        for (int h = 0; h <= 15; h += 5) {
+            sim_time got = idle_one(&c, 1, 16, 0, h, sizes[i], NULL);
+            /* P + 6 + 5h cycles: P flits, 3 cycles at each interface */
+            sim_time want = (sim_time)sizes[i] * cyc + 6 * cyc + 5 * h * cyc;
+            cr_assert_eq(got, want, "%llu flits, %d hops", (unsigned long long)sizes[i], h);
+        }
+}
+
+Test(machine_net, packets_on_one_lane_follow_a_reuse_apart) {
+    machine_config c = load_booksim();
+    c.net.packet_bytes = 16;
+    sim_time cyc = machine_stream_ps(1, c.net.channel_bandwidth), x = c.net.lane_reuse_ps;
+    for (int h = 1; h <= 9; h += 4) {
+        /* five 16-flit worms: each a stream plus the reuse after the one
+         * before it */
+        sim_time got = idle_one(&c, 1, 16, 0, h, 80, NULL);
+        cr_assert_eq(got, 4 * (16 * cyc + x) + 16 * cyc + 6 * cyc + 5 * h * cyc, "%d hops", h);
+    }
+}
+
+/* A = 0->5 (16 flits) waits for node 5's ejection behind a long worm;
+ * C = 1->2, offered later, crosses (0,1)->(0,2), which A's header has
+ * passed. How long C takes beyond its idle time. */
+static sim_time blocked_short_worm(uint64_t buffer_flits, int lanes, int c_src, int c_dst) {
+    machine_config c = load_booksim();
+    c.net.buffer_flits = buffer_flits;
+    c.net.virtual_channels = lanes;
+    sim_engine *eng = sim_create(NULL);
+    net *n = net_create(eng, &c, 1, 6);
+    offer o[3] = {
+        {.t = {.src = 4, .dst = 5, .bytes = 20000}},
+        {.t = {.src = 0, .dst = 5, .bytes = 16}, .at = 100000},
+        {.t = {.src = c_src, .dst = c_dst, .bytes = 16}, .at = 40 * SIM_US},
+    };
+    run_offers(eng, n, o, 3);
+    cr_assert_gt(o[1].t.delivered_at, o[0].t.delivered_at, "A waited for the long worm");
+    sim_time late = o[2].t.delivered_at - o[2].t.start - o[2].t.ideal_ps;
+    net_destroy(n);
+    sim_destroy(eng);
+    return late;
+}
+
+Test(machine_net, a_blocked_short_worm_frees_the_channels_behind_its_tail) {
+    /* 8-flit buffers: A's 16 flits fit in the two channels before node
+     * 5; with 1-flit buffers it still spans (0,1)->(0,2) */
+    cr_assert_eq(blocked_short_worm(8, 1, 1, 2), 0);
+    cr_assert_gt(blocked_short_worm(1, 1, 1, 2), 10 * SIM_US);
+}
+
+Test(machine_net, a_second_lane_passes_a_blocked_worm) {
+    /* C = 3->4 needs (0,3)->(0,4), where A's tail waits: on one lane C
+     * waits for A, on two it goes by */
+    cr_assert_gt(blocked_short_worm(8, 1, 3, 4), 10 * SIM_US);
+    cr_assert_eq(blocked_short_worm(8, 2, 3, 4), 0);
+}
+
+Test(machine_net, lanes_share_the_channel_bandwidth) {
+    /* 0->2 and 1->2 on two lanes each: (0,1)->(0,2) carries both streams,
+     * one after the other, even though neither waits for a lane */
+    machine_config c = load_booksim();
+    c.net.virtual_channels = 2;
+    sim_engine *eng = sim_create(NULL);
+    net *n = net_create(eng, &c, 1, 3);
+    offer o[2] = {
+        {.t = {.src = 0, .dst = 2, .bytes = 4000}},
+        {.t = {.src = 1, .dst = 2, .bytes = 4000}},
+    };
+    run_offers(eng, n, o, 2);
+    sim_time s = machine_stream_ps(4000, c.net.channel_bandwidth);
+    sim_time last =
+        o[0].t.delivered_at > o[1].t.delivered_at ? o[0].t.delivered_at : o[1].t.delivered_at;
+    cr_assert_geq(last, 2 * s, "two streams through one channel take twice as long");
+    cr_assert_lt(last, 2 * s + 20 * c.net.router_delay_ps);
+    net_destroy(n);
+    sim_destroy(eng);
+}
+
+Test(machine_net, a_shallow_buffer_throttles_the_stream) {
+    /* one 40 ns flit of buffer against a 100 ns hop: a flit per hop delay */
+    machine_config c = load_delta();
+    c.net.buffer_flits = 1;
+    sim_time got = idle_one(&c, 1, 32, 0, 3, 100000, NULL);
+    sim_time per_byte = c.net.router_delay_ps; /* 10 MB/s */
+    cr_assert_geq(got, (100000 + 16) * per_byte);
+    cr_assert_lt(got, (100000 + 16) * per_byte + 10 * per_byte);
+    c.net.buffer_flits = 3;
+    cr_assert_eq(idle_one(&c, 1, 32, 0, 3, 100000, NULL),
+                 3 * c.net.router_delay_ps + machine_stream_ps(100016, 25000000));
 }
