@@ -253,7 +253,8 @@ format:
 # make reproduce: Table 2 and the figures into out/ with the committed
 # calibration (docs/reproduction.md). make calibrate: refit the free costs
 # of machine/calibrate.ini to Table 2 and rewrite machine/delta.ini (and the
-# same values into machine/paragon.ini, which runs the same program).
+# same values into machine/paragon.ini, which runs the same program); the
+# hypothetical bigger meshes take delta.ini's tail from [cpu] on as it is.
 reproduce:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory all
@@ -266,6 +267,9 @@ calibrate:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory all
 	./deltasim calibrate --also machine/paragon.ini
+	for f in machine/delta-64x64.ini machine/delta-128x128.ini; do \
+	  { sed '/^\[cpu\]/,$$d' $$f; sed -n '/^\[cpu\]/,$$p' machine/delta.ini; } >$$f.new && mv $$f.new $$f; \
+	done
 
 # make docs: rewrite every "begin:" block of the docs from a fresh run of
 # its command (tests/cli/test_docs.sh checks that none is stale).

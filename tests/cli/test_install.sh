@@ -9,7 +9,8 @@ prefix=$TMP/prefix
 make -s --no-print-directory install PREFIX="$prefix" >"$TMP/out" 2>&1
 expect_eq install_runs "$?" 0
 for f in bin/deltasim share/deltasim/machine/delta.ini share/deltasim/machine/paragon.ini \
-         share/deltasim/machine/calibrate.ini share/deltasim/machine/bands.ini; do
+         share/deltasim/machine/calibrate.ini share/deltasim/machine/bands.ini \
+         share/deltasim/machine/delta-64x64.ini share/deltasim/machine/delta-128x128.ini; do
     [ -f "$prefix/$f" ] && pass "install_has_$(basename "$f")" || fail "install_has_$f" missing
 done
 # from another directory, with no machine named: the installed file is found
