@@ -127,7 +127,7 @@ $(BUILD)/bench_%: $(BUILD)/tests/bench/bench_%.o $(LIB_A)
 # ---------------------------------------------------------------- packages
 DEB_PKGS := build-essential pkg-config clang libclang-rt-dev libcglm-dev \
             libopenexr-dev libpng-dev zlib1g-dev libinih-dev libgsl-dev libcriterion-dev gnuplot-nox \
-            chromium
+            parallel chromium
 
 deps:
 	@missing=""; for p in $(DEB_PKGS); do \

@@ -214,6 +214,7 @@ int cmd_scene(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 int cmd_net(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
 int cmd_table2(int argc, char **argv);

@@ -17,6 +17,7 @@ static const command commands[] = {
     {"render", cmd_render, "one serial frame of a scene to OpenEXR and PNG"},
     {"run", cmd_run, "one frame on the simulated Delta with a composition scheme"},
     {"sweep", cmd_sweep, "a grid of frames: schemes x processor counts x a machine key"},
+    {"merge", cmd_merge, "a spread-out sweep's cell files as the sweep's CSV"},
     {"net", cmd_net, "the machine's network and NX figures (pingpong, exchange)"},
     {"calibrate", cmd_calibrate, "fit the free node costs to Table 2; --holdout checks it"},
     {"table2", cmd_table2, "the paper's Table 2, simulated, beside the paper's"},

@@ -22,4 +22,13 @@ typedef int (*exp_ini_handler)(void *ud, const char *section, const char *key, c
 int exp_ini_read(const char *path, const char *what, const char *expected, exp_ini_handler h,
                  void *ud, char *err, size_t errlen);
 
+/* The fingerprint of a spread-out sweep (experiments.h, "sweeps spread
+ * out"): FNV-1a of its canonical command line, then of the machine file's
+ * and the scene file's bytes. 0, or -1 with the reason in err. */
+int exp_sweep_fingerprint(const exp_sweep *sw, const exp_sweep_dist *d, uint64_t *fp, char *err,
+                          size_t errlen);
+/* Make directory dir and its parents where they are missing (mkdir -p);
+ * 0, or -1 with "--outdir 'DIR': PART: why" in err. */
+int exp_make_dir(const char *dir, char *err, size_t errlen);
+
 #endif

@@ -85,6 +85,7 @@ typedef struct exp_sweep_spec {
     const char *set_key; /* SECTION.KEY swept, or NULL              */
     const char *set_values[EXP_SWEEP_MAX_LIST];
     int nvalues;
+    char text[3][4096]; /* the lists' text the items point into    */
 } exp_sweep_spec;
 
 typedef struct exp_sweep {
@@ -94,6 +95,12 @@ typedef struct exp_sweep {
     int ncells;
 } exp_sweep;
 
+/* The lists of the command line into spec: --schemes a,b and --procs
+ * P1,P2 (whole numbers from 1 to MACHINE_MAX_NODES), and --set-sweep
+ * KEY=V1,V2 (NULL: none), copied into the spec's own text. Returns 0, or
+ * -1 with "sweep: OPTION 'TEXT': why" in err. */
+int exp_sweep_lists(exp_sweep_spec *spec, const char *schemes, const char *procs,
+                    const char *set_sweep, char *err, size_t errlen);
 /* Check every cell of the grid against machine mc (shapes, schemes, each
  * value as `--set-sweep` would set it) before anything runs. Returns 0,
  * or -1 with a message in err (nothing kept). */
@@ -110,7 +117,82 @@ int exp_sweep_run(exp_sweep *sw, int jobs, char *err, size_t errlen);
  * bytes; numbers in the shortest form that reads back exactly. */
 void exp_sweep_print_text(const exp_sweep *sw, FILE *f);
 void exp_sweep_print_csv(const exp_sweep *sw, FILE *f);
+/* The CSV's header line, and the line of cell i (from 0): the CSV is the
+ * header and every cell's line in order. */
+void exp_sweep_print_csv_header(const exp_sweep *sw, FILE *f);
+void exp_sweep_print_csv_row(const exp_sweep *sw, int i, FILE *f);
+/* The host memory `jobs` workers need at once: as many of the largest
+ * frames as there are workers (exp_run_host_bytes). */
+uint64_t exp_sweep_host_bytes(const exp_sweep *sw, int jobs);
 void exp_sweep_free(exp_sweep *sw);
+
+/* ================================================ sweeps spread out */
+
+/* A sweep run a cell at a time by other processes, on this host or many
+ * (docs/sweeps.md): a plan of one shell command per cell for GNU
+ * parallel, a Slurm job-array script, the run of one cell into its own
+ * result file, and the merge of those files into the sweep's CSV.
+ *
+ * A cell's command repeats the sweep's command line in one canonical
+ * form: the program, the scene and the machine file by absolute path,
+ * every option that changes a result, then --outdir and --cell N. Cells
+ * are numbered from 1 in the sweep's order; cell N writes
+ * DIR/cell-NNNNNN.csv (docs/outputs.md): a first line naming the cell,
+ * the sweep's fingerprint (FNV-1a of the canonical command line and of
+ * the machine and scene files' bytes) and its state, then the CSV header
+ * and the cell's line of `sweep --csv`. */
+typedef struct exp_sweep_dist {
+    const scene_options *so; /* the scene as given, and its options   */
+    const char *const *sets; /* --set KEY=VALUE, in order             */
+    int nsets;
+    uint64_t max_host_bytes;  /* --max-host-memory; 0: not given       */
+    const char *outdir;       /* --outdir; NULL: the current directory */
+    const char *plan, *slurm; /* files to write, or NULL               */
+    int cell;                 /* --cell N (from 1); 0: none            */
+    const char *csv;          /* --csv F of a sweep run here, or NULL  */
+} exp_sweep_dist;
+
+/* The file name of cell n's result, "cell-NNNNNN.csv". */
+#define EXP_CELL_FILE_FORMAT "cell-%06d.csv"
+
+/* What d asks of the sweep: write the plan and/or the Slurm script, or
+ * run one cell (exp_sweep_write_plans, exp_sweep_cell). Returns 1 when it
+ * asks for none of them (the sweep runs here), else as those do, with -1
+ * also for options that do not go together (--outdir alone; --csv, or
+ * --cell with --plan or --slurm). */
+int exp_sweep_spread(exp_sweep *sw, const exp_sweep_dist *d, char *err, size_t errlen);
+/* Write d->plan (one command per cell, line N for cell N) and/or
+ * d->slurm (a job-array script, task N running cell N), creating
+ * d->outdir when it is missing. Returns 0, or -1 with the reason in err
+ * (a file, a word that no shell line can hold). */
+int exp_sweep_write_plans(const exp_sweep *sw, const exp_sweep_dist *d, char *err, size_t errlen);
+/* Run cell d->cell alone into its result file under d->outdir, unless
+ * that file holds it done already (then said on stderr, and skipped).
+ * Returns 0 (done, or done already), -1 with the reason in err for bad
+ * input (no such cell; the file holds another sweep's), or -2 with the
+ * reason in err when the cell failed (its file says so) or could not be
+ * written. */
+int exp_sweep_cell(exp_sweep *sw, const exp_sweep_dist *d, char *err, size_t errlen);
+
+/* The result files of one sweep, read back. */
+typedef struct exp_merge {
+    int ncells;
+    char *header; /* the CSV header line, with its newline    */
+    char **row;   /* cell n's line at row[n - 1], or NULL     */
+    bool *failed; /* the cell ran and failed                  */
+    int missing, nfailed;
+} exp_merge;
+
+/* Read every cell-NNNNNN.csv of dir (other names are left alone). Returns
+ * 0 when every cell of the sweep is there and done; -1 with the reason in
+ * err when dir cannot be read, holds no cell, a file is not a cell's or
+ * two are of different sweeps; -2 with every missing and failed cell
+ * named in err (the merge still holds what was found). */
+int exp_merge_read(exp_merge *m, const char *dir, char *err, size_t errlen);
+/* The CSV `sweep --csv` writes: the header, then every cell's line in
+ * order (all must be there: m->missing == 0). */
+void exp_merge_print(FILE *f, void *m);
+void exp_merge_free(exp_merge *m);
 
 /* ============================================================ the paper */
 

@@ -11,6 +11,63 @@
 #include "experiments/experiments.h"
 #include "io/csv.h"
 
+/* A comma list given to option opt split in place into items; 0, or -1
+ * with "sweep: OPT 'TEXT': why" in err (an empty item, too many). */
+static int split(const char *opt, char *text, const char **items, int *n, char *err,
+                 size_t errlen) {
+    char whole[256];
+    snprintf(whole, sizeof whole, "%s", text);
+    *n = 0;
+    for (char *tok = text;;) {
+        char *comma = strchr(tok, ',');
+        if (comma) *comma = '\0';
+        if (!*tok || *n == EXP_SWEEP_MAX_LIST) {
+            if (*tok)
+                snprintf(err, errlen, "sweep: %s '%s': more than %d items", opt, whole,
+                         EXP_SWEEP_MAX_LIST);
+            else snprintf(err, errlen, "sweep: %s '%s': an empty item", opt, whole);
+            return -1;
+        }
+        items[(*n)++] = tok;
+        if (!comma) return 0;
+        tok = comma + 1;
+    }
+}
+
+/* See experiments.h. */
+int exp_sweep_lists(exp_sweep_spec *sp, const char *schemes, const char *procs,
+                    const char *set_sweep, char *err, size_t errlen) {
+    snprintf(sp->text[0], sizeof sp->text[0], "%s", schemes);
+    snprintf(sp->text[1], sizeof sp->text[1], "%s", procs);
+    const char *p[EXP_SWEEP_MAX_LIST];
+    int np;
+    if (split("--schemes", sp->text[0], sp->schemes, &sp->nschemes, err, errlen) ||
+        split("--procs", sp->text[1], p, &np, err, errlen))
+        return -1;
+    for (int i = 0; i < np; i++) {
+        char *end;
+        long v = strtol(p[i], &end, 10);
+        if (*end || end == p[i] || v < 1 || v > MACHINE_MAX_NODES) {
+            snprintf(err, errlen, "sweep: --procs item '%s': expected a whole number from 1 to %d",
+                     p[i], MACHINE_MAX_NODES);
+            return -1;
+        }
+        sp->procs[i] = (int)v;
+    }
+    sp->nprocs = np;
+    sp->set_key = NULL;
+    if (!set_sweep) return 0;
+    snprintf(sp->text[2], sizeof sp->text[2], "%s", set_sweep);
+    char *eq = strchr(sp->text[2], '=');
+    if (!eq || eq == sp->text[2]) {
+        snprintf(err, errlen, "sweep: --set-sweep '%s': expected SECTION.KEY=V1,V2,...", set_sweep);
+        return -1;
+    }
+    *eq = '\0';
+    sp->set_key = sp->text[2];
+    return split("--set-sweep", eq + 1, sp->set_values, &sp->nvalues, err, errlen);
+}
+
 /* See experiments.h. */
 int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_config *mc, char *err,
                     size_t errlen) {
@@ -113,10 +170,9 @@ static void number_col(FILE *f, bool have, double v) {
 }
 
 /* See experiments.h: Table 2's columns first, as `table2 --csv` writes
- * them (a cell that does not fit has no rate or times; a failed one says
- * so in `fits`), then the machine with its overrides, the swept key's
- * value, and the sweep's own columns. */
-void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
+ * them, then the machine with its overrides, the swept key and the
+ * sweep's own columns. */
+void exp_sweep_print_csv_header(const exp_sweep *sw, FILE *f) {
     const char *key = sw->spec.set_key;
     fputs("scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits,machine,", f);
     if (key) {
@@ -124,30 +180,49 @@ void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
         fputc(',', f);
     }
     fputs("mesh,idle_s,messages,bytes\n", f);
+}
+
+/* See experiments.h: a cell that does not fit has no rate or times; a
+ * failed one says so in `fits`. */
+void exp_sweep_print_csv_row(const exp_sweep *sw, int i, FILE *f) {
+    const exp_cell *c = &sw->cells[i];
+    bool ran = c->r.status == 0, fits = ran && c->r.fits;
+    io_csv_field(f, c->scene_name);
+    fprintf(f, ",%s,%d", c->scheme, c->procs);
+    number_col(f, fits, exp_cell_rate(c));
+    number_col(f, fits, exp_seconds(c->r.frame_ps));
+    number_col(f, fits, exp_seconds(c->r.render_ps));
+    number_col(f, fits, exp_seconds(c->r.compose_ps));
+    fprintf(f, ",%s,", !ran ? "failed" : fits ? "yes" : "no");
+    io_csv_field(f, c->mc->name);
+    if (sw->spec.set_key) {
+        fputc(',', f);
+        io_csv_field(f, value_of(sw, i));
+    }
+    if (!ran) { /* no numbers: the cell failed (exp_sweep_run names why) */
+        fputs(",,,,\n", f);
+        return;
+    }
+    fprintf(f, ",%dx%d", c->r.rows, c->r.cols);
+    number_col(f, true, exp_seconds(c->r.idle_ps));
+    fprintf(f, ",%llu,%llu\n", (unsigned long long)c->r.messages, (unsigned long long)c->r.bytes);
+}
+
+/* See experiments.h. */
+void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
+    exp_sweep_print_csv_header(sw, f);
+    for (int i = 0; i < sw->ncells; i++) exp_sweep_print_csv_row(sw, i, f);
+}
+
+/* See experiments.h: as many of the largest frames as there are workers. */
+uint64_t exp_sweep_host_bytes(const exp_sweep *sw, int jobs) {
+    uint64_t most = 0;
     for (int i = 0; i < sw->ncells; i++) {
         const exp_cell *c = &sw->cells[i];
-        bool ran = c->r.status == 0, fits = ran && c->r.fits;
-        io_csv_field(f, c->scene_name);
-        fprintf(f, ",%s,%d", c->scheme, c->procs);
-        number_col(f, fits, exp_cell_rate(c));
-        number_col(f, fits, exp_seconds(c->r.frame_ps));
-        number_col(f, fits, exp_seconds(c->r.render_ps));
-        number_col(f, fits, exp_seconds(c->r.compose_ps));
-        fprintf(f, ",%s,", !ran ? "failed" : fits ? "yes" : "no");
-        io_csv_field(f, c->mc->name);
-        if (key) {
-            fputc(',', f);
-            io_csv_field(f, value_of(sw, i));
-        }
-        if (!ran) { /* no numbers: the cell failed (exp_sweep_run names why) */
-            fputs(",,,,\n", f);
-            continue;
-        }
-        fprintf(f, ",%dx%d", c->r.rows, c->r.cols);
-        number_col(f, true, exp_seconds(c->r.idle_ps));
-        fprintf(f, ",%llu,%llu\n", (unsigned long long)c->r.messages,
-                (unsigned long long)c->r.bytes);
+        uint64_t b = exp_run_host_bytes(c->procs, c->s, c->width, c->height);
+        if (b > most) most = b;
     }
+    return most * (uint64_t)(jobs < sw->ncells ? jobs : sw->ncells);
 }
 
 /* See experiments.h. */
