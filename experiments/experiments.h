@@ -163,8 +163,9 @@ typedef struct exp_sweep_dist {
 int exp_sweep_spread(exp_sweep *sw, const exp_sweep_dist *d, char *err, size_t errlen);
 /* Write d->plan (one command per cell, line N for cell N) and/or
  * d->slurm (a job-array script, task N running cell N), creating
- * d->outdir when it is missing. Returns 0, or -1 with the reason in err
- * (a file, a word that no shell line can hold). */
+ * d->outdir when it is missing. Returns 0, -1 with the reason in err for
+ * bad input (an outdir that cannot be made, a word that no shell line can
+ * hold), or -2 with it when a file cannot be written. */
 int exp_sweep_write_plans(const exp_sweep *sw, const exp_sweep_dist *d, char *err, size_t errlen);
 /* Run cell d->cell alone into its result file under d->outdir, unless
  * that file holds it done already (then said on stderr, and skipped).

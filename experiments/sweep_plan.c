@@ -225,11 +225,12 @@ static int put_slurm(FILE *f, const exp_sweep *sw, const exp_sweep_dist *d, cons
     return 0;
 }
 
-/* Write one of the files: the plan, or the Slurm script (slurm). */
+/* Write one of the files: the plan, or the Slurm script (slurm). 0, -1
+ * for a word no line can hold, -2 when the file cannot be written. */
 static int write_file(const char *path, bool slurm, const exp_sweep *sw, const exp_sweep_dist *d,
                       const char *exe, const char *outdir, char *err, size_t errlen) {
     io_out o;
-    if (io_out_open(&o, path, err, errlen)) return -1;
+    if (io_out_open(&o, path, err, errlen)) return -2;
     int rc = 0;
     if (slurm) rc = put_slurm(o.f, sw, d, exe, outdir, err, errlen);
     else
@@ -239,7 +240,7 @@ static int write_file(const char *path, bool slurm, const exp_sweep *sw, const e
         io_out_abort(&o);
         return -1;
     }
-    return io_out_commit(&o, err, errlen);
+    return io_out_commit(&o, err, errlen) ? -2 : 0;
 }
 
 /* See experiments.h. */
@@ -257,7 +258,6 @@ int exp_sweep_write_plans(const exp_sweep *sw, const exp_sweep_dist *d, char *er
                       absolute(d->outdir, "--outdir", outdir, err, errlen)))
         return -1;
     const char *od = d->outdir ? outdir : NULL;
-    if (d->plan && write_file(d->plan, false, sw, d, exe, od, err, errlen)) return -1;
-    if (d->slurm && write_file(d->slurm, true, sw, d, exe, od, err, errlen)) return -1;
-    return 0;
+    int rc = d->plan ? write_file(d->plan, false, sw, d, exe, od, err, errlen) : 0;
+    return rc || !d->slurm ? rc : write_file(d->slurm, true, sw, d, exe, od, err, errlen);
 }

@@ -26,7 +26,13 @@ writers=(
     "plot|plot tests/fixtures/plot-sweep.csv -o @"
     "scene-nff|scene teapot --size 2 --nff-out @"
     "sweep-csv|sweep teapot --size 2 --width 32 --schemes dpfsl --procs 4 --csv @"
+    "sweep-plan|sweep teapot --size 2 --width 32 --schemes dpfsl --procs 4,8 --plan @"
+    "sweep-slurm|sweep teapot --size 2 --width 32 --schemes dpfsl --procs 4,8 --slurm @"
+    "merge-csv|merge $TMP/cells --csv @"
 )
+# the cell merge-csv reads (a sweep of one cell)
+"$DS" sweep teapot --size 2 --width 32 --schemes dpfsl --procs 4 --outdir "$TMP/cells" --cell 1 \
+    2>/dev/null
 
 # run_writer SPEC TARGET: the writer's command with TARGET; status in $rc,
 # standard output in $TMP/out, errors in $TMP/err.
