@@ -9,13 +9,20 @@
 # second ratio is the one closer to a host where they are cheap.
 # Each time is the best of BENCH_ROUNDS (default 5) rounds, each round
 # running the four commands once, so that a slow spell of a shared host
-# hits them alike.
+# hits them alike. Last, a 4,096-node DPFSL frame of the tree on the
+# hypothetical 64x64 mesh (machine/delta-64x64.ini), best of
+# BENCH_BIG_ROUNDS (default 3), against the same serial render (target
+# <= 15), with the events the engine counted per simulated message for
+# both frames: what grows with P when the host cost per message does.
 set -u
 DS=${DS:-./deltasim}
 rounds=${BENCH_ROUNDS:-5}
 case $rounds in '' | *[!0-9]* | 0) echo "bench-sim: BENCH_ROUNDS must be 1 or more" >&2; exit 2 ;; esac
 
 . "$(dirname "$0")/timing.sh"
+big_rounds=${BENCH_BIG_ROUNDS:-3}
+case $big_rounds in '' | *[!0-9]* | 0) echo "bench-sim: BENCH_BIG_ROUNDS must be 1 or more" >&2; exit 2 ;; esac
+big_machine=$(dirname "$0")/../../machine/delta-64x64.ini
 
 run_json=$("$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
 render_s= run_s= render_h= run_h=
@@ -31,15 +38,32 @@ for ((r = 0; r < rounds; r++)); do
         "$DS" run tree --procs 512 --scheme dpfsl --json) || exit 1
     run_h=$(bench_best "$run_h" "$t")
 done
-rss=$(printf '%s\n' "$run_json" | grep -o '"host_peak_rss_mb": [0-9.e+]*' | sed 's/.*: //')
-events=$(printf '%s\n' "$run_json" | grep -o '"events": [0-9]*' | sed 's/.*: //')
+big_json=$("$DS" run tree --procs 4096 --scheme dpfsl --machine "$big_machine" --json) || exit 1
+big_s=
+for ((r = 0; r < big_rounds; r++)); do
+    t=$(bench_wall "run 4096" "$DS" run tree --procs 4096 --scheme dpfsl --machine "$big_machine" \
+        --json) || exit 1
+    big_s=$(bench_best "$big_s" "$t")
+done
+# field NAME JSON: a number of a run's JSON
+field() { printf '%s\n' "$2" | grep -o "\"$1\": [0-9.e+]*" | sed 's/.*: //'; }
+rss=$(field host_peak_rss_mb "$run_json")
+events=$(field events "$run_json")
+per_msg=$(awk -v e="$events" -v m="$(field messages "$run_json")" 'BEGIN { printf "%.1f", e / m }')
+big_rss=$(field host_peak_rss_mb "$big_json")
+big_events=$(field events "$big_json")
+big_per_msg=$(awk -v e="$big_events" -v m="$(field messages "$big_json")" 'BEGIN { printf "%.1f", e / m }')
+big_ratio=$(awk -v a="$big_s" -v b="$render_s" 'BEGIN { printf "%.2f", a / b }')
 ratio=$(awk -v a="$run_s" -v b="$render_s" 'BEGIN { printf "%.2f", a / b }')
 ratio_h=$(awk -v a="$run_h" -v b="$render_h" 'BEGIN { printf "%.2f", a / b }')
 thp=$(sed -n 's/.*\[\(.*\)\].*/\1/p' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null)
 echo "best of $rounds rounds"
 echo "render tree (serial):         $render_s s host"
-echo "run tree, 512 nodes, dpfsl:   $run_s s host ($events events)"
+echo "run tree, 512 nodes, dpfsl:   $run_s s host ($events events, $per_msg a message)"
 echo "ratio run / render:           $ratio (target <= 2)"
 echo "run peak memory:              $(printf '%.0f' "$rss") MB (target < 1024)"
 echo "malloc on huge pages (glibc.malloc.hugetlb=1, kernel THP: ${thp:-unknown}):"
 echo "  render $render_h s, run $run_h s, ratio $ratio_h"
+echo "run tree, 4096 nodes (hypothetical 64x64 mesh), dpfsl, best of $big_rounds:"
+echo "  $big_s s host ($big_events events, $big_per_msg a message), ratio to render $big_ratio (target <= 15),"
+echo "  peak memory $(printf '%.0f' "$big_rss") MB"
