@@ -54,7 +54,7 @@ static int put_word(FILE *f, const char *w, bool shell, bool space, char *err, s
 static bool is_generator(const char *source) {
     const char *names = scene_generator_names();
     size_t n = strlen(source);
-    for (const char *p = names; (p = strstr(p, source)); p += n)
+    for (const char *p = names; n && (p = strstr(p, source)); p += n)
         if ((p == names || p[-1] == ' ') && (p[n] == ',' || !p[n])) return true;
     return false;
 }
@@ -107,11 +107,11 @@ static int put_args(FILE *f, const exp_sweep *sw, const exp_sweep_dist *d, bool 
     if (so->two_sided) WORD("--two-sided");
     if (so->deal) NUMBER("--deal", "%d", so->deal);
     size_t at = 0;
-    for (int i = 0; i < sp->nschemes; i++)
+    for (int i = 0; i < sp->nschemes && at < sizeof list; i++)
         at += (size_t)snprintf(list + at, sizeof list - at, "%s%s", i ? "," : "", sp->schemes[i]);
     WORD("--schemes"), WORD(list);
     at = 0;
-    for (int i = 0; i < sp->nprocs; i++)
+    for (int i = 0; i < sp->nprocs && at < sizeof list; i++)
         at += (size_t)snprintf(list + at, sizeof list - at, "%s%d", i ? "," : "", sp->procs[i]);
     WORD("--procs"), WORD(list);
     if (sp->set_key) {
