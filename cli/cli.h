@@ -120,6 +120,7 @@ typedef struct cli_frame_opts {
     int width, height;       /* 0: the view's                                 */
     comp_options opt;
     bool no_run_ahead;       /* --no-run-ahead                                */
+    const char *k;           /* --k K,K,...: radixk's factors                 */
 } cli_frame_opts;
 
 #define CLI_FRAME_OPTS(fo)                                                                     \
@@ -131,7 +132,9 @@ typedef struct cli_frame_opts {
     {"--max-pending", "N", "DPFS: sends in flight before the oldest is waited for (8)",        \
      CLI_INT, &(fo)->opt.max_pending, 1, 1 << 20},                                             \
     {"--no-run-ahead", NULL, "a check: run without the host-speed machinery (same results, "   \
-     "slower)", CLI_FLAG, &(fo)->no_run_ahead, 0, 0}
+     "slower)", CLI_FLAG, &(fo)->no_run_ahead, 0, 0},                                          \
+    {"--k", "K,K,...", "radixk: each round's group size, their product P (default from the "  \
+     "mesh shape)", CLI_TEXT, &(fo)->k, 0, 0}
 
 /* The observers of a frame (observers.h) into rq, with the trace's cap
  * and the heat map's metric as given (checked after parsing). */
@@ -182,8 +185,9 @@ int cli_machine_load(const cli_machine_opts *mo, machine_config *mc);
 int cli_scene_load(const scene_options *so, scene *s);
 /* The image size from the options and the scene's view. */
 void cli_frame_size(const cli_frame_opts *fo, const scene *s, int *w, int *h);
-/* The scheme options of a frame, --no-run-ahead included. */
-comp_options cli_comp_options(const cli_frame_opts *fo);
+/* The scheme options of a frame, --no-run-ahead and --k included, into
+ * *o. 0, or -1 after printing (a bad --k). */
+int cli_comp_options(const cli_frame_opts *fo, comp_options *o);
 
 /* A comma list of option opt ("8,16,32") split in place into items; 0, or
  * -1 after printing (an empty item, too many). */

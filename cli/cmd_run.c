@@ -117,12 +117,9 @@ int cmd_run(int argc, char **argv) {
     if (cli_outputs_distinct(&spec, out_opt, out_path, 8)) return CLI_USAGE;
     static machine_config mc;
     char err[4096];
-    comp_config cc = {.mc = &mc,
-                      .scheme = a.scheme,
-                      .deal = scene_deal_granularity(&so),
-                      .opt = cli_comp_options(&fo),
-                      .want_image = true};
-    if (cli_machine_load(&mo, &mc)) return CLI_USAGE;
+    comp_config cc = {
+        .mc = &mc, .scheme = a.scheme, .deal = scene_deal_granularity(&so), .want_image = true};
+    if (cli_comp_options(&fo, &cc.opt) || cli_machine_load(&mo, &mc)) return CLI_USAGE;
     int shaped = machine_choose_shape(&mc, a.procs, a.mesh, &cc.rows, &cc.cols, err, sizeof err);
     if (shaped == MACHINE_NO_DEFAULT_SHAPE)
         return cli_usage_error(&spec, "%s (give --mesh RxC)", err);

@@ -87,13 +87,13 @@ int cmd_sweep(int argc, char **argv) {
     if (set_sweep) snprintf(vbuf, sizeof vbuf, "%s", set_sweep);
     static exp_sweep_spec sp;
     static machine_config mc;
-    if (lists(&sp, sbuf, pbuf, set_sweep ? vbuf : NULL) || cli_machine_load(&mo, &mc))
+    if (lists(&sp, sbuf, pbuf, set_sweep ? vbuf : NULL) || cli_comp_options(&fo, &sp.opt) ||
+        cli_machine_load(&mo, &mc))
         return CLI_USAGE;
     scene s;
     if (cli_scene_load(&so, &s)) return CLI_USAGE;
     sp.s = &s;
     sp.deal = scene_deal_granularity(&so);
-    sp.opt = cli_comp_options(&fo);
     cli_frame_size(&fo, &s, &sp.width, &sp.height);
     static exp_sweep sw;
     char err[8192];

@@ -274,10 +274,15 @@ void cli_frame_size(const cli_frame_opts *fo, const scene *s, int *w, int *h) {
 }
 
 /* See cli.h. */
-comp_options cli_comp_options(const cli_frame_opts *fo) {
-    comp_options o = fo->opt;
-    o.no_run_ahead = fo->no_run_ahead;
-    return o;
+int cli_comp_options(const cli_frame_opts *fo, comp_options *o) {
+    char err[512];
+    *o = fo->opt;
+    o->no_run_ahead = fo->no_run_ahead;
+    if (fo->k && comp_factors_parse(fo->k, o, err, sizeof err)) {
+        cli_error("%s", err);
+        return -1;
+    }
+    return 0;
 }
 
 /* See cli.h. */

@@ -48,6 +48,9 @@ typedef struct comp_counts {
 #undef COMP_COUNT_FIELD
 } comp_counts;
 
+/* Most rounds a factor vector can have (2^24 nodes at most). */
+#define COMP_MAX_FACTORS 24
+
 /* Scheme parameters; 0 means the documented default. */
 typedef struct comp_options {
     int buffer_pixels; /* DPFS family: records per A/B buffer (512)     */
@@ -56,6 +59,10 @@ typedef struct comp_options {
     bool no_run_ahead; /* a check: run without the host-speed machinery
                           (quiet promises, pixel bounds, prefetch); the
                           simulated results are the same                */
+    /* radixk: the factor vector, one group size a round (nk of them, their
+     * product P); nk = 0: chosen from the mesh shape (comp_factors_default) */
+    int k[COMP_MAX_FACTORS];
+    int nk;
 } comp_options;
 
 #define COMP_DEFAULT_BUFFER_PIXELS 512
@@ -135,6 +142,15 @@ uint64_t comp_cost_mcycles(const machine_config *mc, const comp_counts *c);
 int comp_check_machine(const machine_config *mc, char *err, size_t errlen);
 /* a += b, every count. */
 void comp_counts_add(comp_counts *a, const comp_counts *b);
+
+/* Parse a factor vector "4,4,2" (each factor 2 .. 65536, at most
+ * COMP_MAX_FACTORS of them) into o->k, o->nk (factors.c). 0, or -1 with a
+ * message naming the value. */
+int comp_factors_parse(const char *text, comp_options *o, char *err, size_t errlen);
+/* The default factors of an R x C mesh (factors.c, docs/compose.md): C's
+ * then R's, each split into its prime factors, smallest first, multiplied
+ * together while the product stays at most 4. Returns their count. */
+int comp_factors_default(int rows, int cols, int *k);
 
 /* The registered schemes (registry.c). */
 typedef struct comp_scheme comp_scheme;

@@ -257,6 +257,41 @@ void comp_ahead_init(comp_ahead *a, comp_node *cn, const rast_pixbuf *bufs, size
 /* Before the node's i-th triangle (calls in increasing i, one each). */
 void comp_ahead_next(comp_ahead *a, size_t i);
 
+/* ---- sparse.c ------------------------------------------------------------- */
+/* The sparse images of the swap schemes (radixk, swap23): a node's image
+ * is the list of its active pixels sorted by position y * W + x. */
+typedef struct comp_rect {
+    int x0, y0, x1, y1; /* x1, y1 exclusive */
+} comp_rect;
+/* Piece j of k of r cut across its longer side (x on a tie) at
+ * floor(i n / k): piece 0 is the left or top. */
+comp_rect comp_rect_piece(comp_rect r, int k, int j);
+/* A final map from one rectangle per rank (empty ones own nothing; the
+ * rectangles must tile the image). 0, or -1 with a reason. */
+int comp_map_rects(const comp_shared *sh, const comp_rect *rs, rast_regions *final, char *err,
+                   size_t n);
+/* A final map from one interval [start[i], start[i + 1]) of positions
+ * y * W + x per rank i (start[0] = 0, start[P] = W * H, non-decreasing).
+ * 0, or -1 with a reason. */
+int comp_map_intervals(const comp_shared *sh, const int64_t *start, rast_regions *final, char *err,
+                       size_t n);
+/* Merge sorted list b (nb records) into sorted list *a, the smaller key
+ * winning where both hold a position; *tmp is scratch, swapped with *a.
+ * Host work only (the scheme counts the merge). */
+void comp_sorted_merge(comp_node *cn, rast_pixbuf *a, const rast_pixel *b, size_t nb,
+                       rast_pixbuf *tmp);
+/* Send each group member its part of a sorted list and merge what comes
+ * back: the round the swap schemes share. parts[j] holds the records for
+ * member j (parts[self] is what the node keeps; the list is sorted), dest[j]
+ * its rank, send[j] whether a message goes to it (empty ones too), nrecv
+ * the messages to take. Counts the scan (each non-empty part's active
+ * bounding rectangle, as bswap) and the packing as Render, then sends in the order self + 1, self +
+ * 2, ... (mod n) with type `type`, receives nrecv messages of that type in arrival order, merges
+ * each into parts[self] (counted) and waits for the sends. On return parts[self] holds the node's
+ * list; the others are empty. */
+void comp_swap_round(comp_node *cn, long type, int n, int self, const int *dest, const bool *send,
+                     int nrecv, rast_pixbuf *parts, rast_pixbuf *tmp);
+
 /* ---- the schemes' node programs, for their variants ---------------------- */
 void comp_dpf_node(comp_node *cn);
 void comp_dpfs_node(comp_node *cn);

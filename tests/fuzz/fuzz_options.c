@@ -270,8 +270,12 @@ static void parse(bool with_word, int argc, char **argv) {
     int w, h;
     cli_frame_size(&fo, &fake, &w, &h);
     if (w < 0 || h < 0 || (fo.width && w != fo.width) || (fo.height && h != fo.height)) abort();
-    comp_options co = cli_comp_options(&fo);
-    if (co.no_run_ahead != fo.no_run_ahead) abort();
+    comp_options co;
+    int okk = cli_comp_options(&fo, &co);
+    if (okk == 0 && co.no_run_ahead != fo.no_run_ahead) abort();
+    if (okk == 0 && fo.k && (co.nk < 1 || co.nk > COMP_MAX_FACTORS)) abort();
+    for (int i = 0; okk == 0 && i < co.nk; i++)
+        if (co.k[i] < 2) abort();
 
     /* the host's memory limit against a few needs */
     static const uint64_t needs[] = {

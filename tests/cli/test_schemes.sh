@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Command-line checks of the schemes after binary swap: radixk (with its
+# --k factors) on mesh shapes that are not powers of two composites the
+# serial render exactly (frame hash) with the closed form's messages, and
+# a bad factor vector is bad input naming it. Small frames: a few seconds.
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/lib.sh"
+
+json_num() { grep -o "\"$2\": [0-9.e+-]*" "$1" | head -1 | sed 's/.*: //'; }
+json_str() { grep -o "\"$2\": \"[^\"]*\"" "$1" | head -1 | sed 's/.*: "//; s/"$//'; }
+SZ=(--size 8 --width 128)
+
+expect_status schemes_serial 0 "$DS" render teapot "${SZ[@]}" --json
+serial=$(json_str "$TMP/out" frame_hash)
+
+# cell NAME MESH MESSAGES ARGS...: the run's image is the serial one and
+# it sends MESSAGES messages.
+cell() {
+    local name=$1 mesh=$2 msgs=$3; shift 3
+    local p=$(( ${mesh%x*} * ${mesh#*x} ))
+    expect_status "schemes_$name" 0 "$DS" run teapot "${SZ[@]}" --procs "$p" --mesh "$mesh" --json "$@"
+    expect_eq "schemes_${name}_image" "$(json_str "$TMP/out" frame_hash)" "$serial"
+    expect_eq "schemes_${name}_messages" "$(json_num "$TMP/out" messages)" "$msgs"
+}
+
+# radixk: P sum (k_i - 1) messages; defaults 3x4 -> 4,3; 4x6 -> 2,3,4; 5x7 -> 7,5
+cell radixk_3x4 3x4 $((12 * (3 + 2))) --scheme radixk
+cell radixk_3x4_k 3x4 $((12 * (1 + 2 + 1))) --scheme radixk --k 2,3,2
+cell radixk_4x6 4x6 $((24 * (1 + 2 + 3))) --scheme radixk
+cell radixk_5x7 5x7 $((35 * (6 + 4))) --scheme radixk
+cell radixk_1x7 1x7 $((7 * 6)) --scheme radixk --k 7
+
+expect_status schemes_radixk_bad_product 2 "$DS" run teapot --procs 12 --mesh 3x4 --scheme radixk --k 4,4
+expect_match schemes_radixk_bad_product_msg "$TMP/err" "--k 4,4: the factors' product must be the 12 nodes"
+expect_status schemes_radixk_bad_k 2 "$DS" run teapot --procs 12 --mesh 3x4 --scheme radixk --k 4,one
+expect_match schemes_radixk_bad_k_msg "$TMP/err" "--k '4,one'"
