@@ -270,10 +270,12 @@ comp_rect comp_rect_piece(comp_rect r, int k, int j);
  * rectangles must tile the image). 0, or -1 with a reason. */
 int comp_map_rects(const comp_shared *sh, const comp_rect *rs, rast_regions *final, char *err,
                    size_t n);
-/* A final map from one interval [start[i], start[i + 1]) of positions
- * y * W + x per rank i (start[0] = 0, start[P] = W * H, non-decreasing).
- * 0, or -1 with a reason. */
-int comp_map_intervals(const comp_shared *sh, const int64_t *start, rast_regions *final, char *err,
+/* Interval t of n of the positions y * W + x of a W x H image:
+ * [floor(t N / n), floor((t + 1) N / n)), N = W H, into *lo, *hi. */
+void comp_interval(int64_t npix, int n, int t, int64_t *lo, int64_t *hi);
+/* A final map from the P intervals comp_interval cuts, interval t owned by
+ * rank order[t]. 0, or -1 with a reason. */
+int comp_map_intervals(const comp_shared *sh, const int *order, rast_regions *final, char *err,
                        size_t n);
 /* Merge sorted list b (nb records) into sorted list *a, the smaller key
  * winning where both hold a position; *tmp is scratch, swapped with *a.

@@ -72,9 +72,16 @@ int comp_map_rects(const comp_shared *sh, const comp_rect *rs, rast_regions *fin
 }
 
 /* See scheme.h. */
-int comp_map_intervals(const comp_shared *sh, const int64_t *start, rast_regions *final, char *err,
+void comp_interval(int64_t npix, int n, int t, int64_t *lo, int64_t *hi) {
+    *lo = (int64_t)t * npix / n;
+    *hi = (int64_t)(t + 1) * npix / n;
+}
+
+/* See scheme.h. */
+int comp_map_intervals(const comp_shared *sh, const int *order, rast_regions *final, char *err,
                        size_t n) {
     int P = sh->procs, W = sh->width, H = sh->height;
+    int64_t N = (int64_t)W * H;
     int *cuts = malloc((size_t)(P + 2) * sizeof *cuts);
     int32_t *own = NULL;
     int rc = -1;
@@ -82,18 +89,18 @@ int comp_map_intervals(const comp_shared *sh, const int64_t *start, rast_regions
         int nc = 0;
         cuts[nc++] = 0;
         cuts[nc++] = W;
-        for (int i = 0; i < P; i++) cuts[nc++] = (int)(start[i] % W);
+        for (int t = 0; t < P; t++) cuts[nc++] = (int)((int64_t)t * N / P % W);
         int ncols = unique_cuts(cuts, nc) - 1;
         own = malloc((size_t)H * ncols * sizeof *own);
         if (own) {
             /* cells in position order, each owned by the interval holding
-             * its first pixel (cuts include every interval's start) */
-            int i = 0;
+             * its first pixel (the cuts hold every interval's start) */
+            int t = 0;
             for (int y = 0; y < H; y++)
                 for (int j = 0; j < ncols; j++) {
                     int64_t p = (int64_t)y * W + cuts[j];
-                    while (start[i + 1] <= p) i++;
-                    own[(size_t)y * ncols + j] = i;
+                    while ((int64_t)(t + 1) * N / P <= p) t++;
+                    own[(size_t)y * ncols + j] = order[t];
                 }
             rc = rast_regions_init(final, W, H, ncols, cuts, own);
         }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Command-line checks of the schemes after binary swap: radixk (with its
-# --k factors) on mesh shapes that are not powers of two composites the
+# --k factors) and swap23 on mesh shapes that are not powers of two composites the
 # serial render exactly (frame hash) with the closed form's messages, and
 # a bad factor vector is bad input naming it. Small frames: a few seconds.
 here=$(cd "$(dirname "$0")" && pwd)
@@ -29,6 +29,11 @@ cell radixk_3x4_k 3x4 $((12 * (1 + 2 + 1))) --scheme radixk --k 2,3,2
 cell radixk_4x6 4x6 $((24 * (1 + 2 + 3))) --scheme radixk
 cell radixk_5x7 5x7 $((35 * (6 + 4))) --scheme radixk
 cell radixk_1x7 1x7 $((7 * 6)) --scheme radixk --k 7
+
+# swap23: 1x7 = leaf 3 (6) + 4 = 2 + 2 (2 + 2 + 4) + the seven (12); 3x4 48
+cell swap23_1x7 1x7 26 --scheme swap23
+cell swap23_3x4 3x4 48 --scheme swap23
+cell swap23_5x5 5x5 164 --scheme swap23
 
 expect_status schemes_radixk_bad_product 2 "$DS" run teapot --procs 12 --mesh 3x4 --scheme radixk --k 4,4
 expect_match schemes_radixk_bad_product_msg "$TMP/err" "--k 4,4: the factors' product must be the 12 nodes"

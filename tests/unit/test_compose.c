@@ -225,7 +225,8 @@ Test(compose, messages_and_breakdown, .init = setup, .fini = teardown) {
         if (!strcmp(SCHEME(k), "dpf") || !strcmp(SCHEME(k), "dpfl"))
             cr_expect_eq(r.messages, two_phase, "%s", SCHEME(k));
         else if (!strcmp(SCHEME(k), "direct")) cr_expect_eq(r.messages, (uint64_t)P * (P - 1));
-        else if (!strcmp(SCHEME(k), "bswap")) cr_expect_eq(r.messages, (uint64_t)P * 5);
+        else if (!strcmp(SCHEME(k), "bswap") || !strcmp(SCHEME(k), "swap23"))
+            cr_expect_eq(r.messages, (uint64_t)P * 5, "%s", SCHEME(k));
         else if (!strcmp(SCHEME(k), "radixk")) /* factors 4, 2 (C) and 4 (R) */
             cr_expect_eq(r.messages, (uint64_t)P * (3 + 1 + 3));
         else cr_expect_geq(r.messages, two_phase, "%s", SCHEME(k));

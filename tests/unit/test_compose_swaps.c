@@ -186,3 +186,41 @@ Test(swaps, radixk_bad_factors, .init = setup, .fini = teardown) {
     cr_expect_eq(comp_run(&c, &r, NULL, err, sizeof err), COMP_BAD_INPUT);
     cr_expect(strstr(err, "product") != NULL, "%s", err);
 }
+
+/* 2-3 swap on every shape, both scenes: the serial image. */
+Test(swaps, swap23_matches_serial_on_any_shape, .init = setup, .fini = teardown) {
+    static const int more[][2] = {{1, 2}, {1, 3}, {1, 5}, {2, 3}, {3, 3}, {1, 11}, {3, 9}};
+    for (size_t i = 0; i < NSHAPES + sizeof more / sizeof more[0]; i++)
+        for (int sc = 0; sc < 2; sc++) {
+            int R = i < NSHAPES ? shapes[i].rows : more[i - NSHAPES][0];
+            int C = i < NSHAPES ? shapes[i].cols : more[i - NSHAPES][1];
+            comp_result r;
+            rast_frame img;
+            run(sc ? &tree : &teapot, "swap23", R, C, (comp_options){0}, &r, &img);
+            cr_expect(same(&img, sc ? &ref_tree : &ref_teapot), "swap23 %dx%d %s", R, C,
+                      sc ? "tree" : "teapot");
+            cr_expect_eq(r.bytes, mc.pix.record_bytes * r.total.pix_packed);
+            cr_expect_eq(r.total.r.pix_merged, r.total.pix_packed);
+            rast_frame_free(&img);
+            comp_result_free(&r);
+        }
+}
+
+/* Messages as docs/compose.md counts them: a leaf of n, n (n - 1); a
+ * group of m equal subgroups, n (m - 1) (2^a nodes: a P, binary swap's;
+ * 3^b: 2 b P); the five of 2 + 3 exchange 8, the seven of 3 + 4 12. */
+Test(swaps, swap23_messages_follow_the_closed_form, .init = setup, .fini = teardown) {
+    static const struct {
+        int rows, cols;
+        uint64_t messages;
+    } c[] = {{1, 2, 2},  {1, 3, 6},      {2, 2, 8},  {1, 5, 2 + 6 + 8},
+             {2, 3, 18}, {1, 7, 26},     {2, 4, 24}, {3, 3, 9 * 2 * 2},
+             {3, 4, 48}, {3, 9, 27 * 6}, {4, 4, 64}, {16, 32, 512 * 9}};
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        comp_result r;
+        run(&teapot, "swap23", c[i].rows, c[i].cols, (comp_options){0}, &r, NULL);
+        cr_expect_eq(r.messages, c[i].messages, "%dx%d: %llu", c[i].rows, c[i].cols,
+                     (unsigned long long)r.messages);
+        comp_result_free(&r);
+    }
+}
