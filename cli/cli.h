@@ -134,7 +134,9 @@ typedef struct cli_frame_opts {
     {"--no-run-ahead", NULL, "a check: run without the host-speed machinery (same results, "   \
      "slower)", CLI_FLAG, &(fo)->no_run_ahead, 0, 0},                                          \
     {"--k", "K,K,...", "radixk: each round's group size, their product P (default from the "  \
-     "mesh shape)", CLI_TEXT, &(fo)->k, 0, 0}
+     "mesh shape)", CLI_TEXT, &(fo)->k, 0, 0},                                                 \
+    {"--rle", NULL, "pixel messages run-length encoded along scanlines (every scheme)",       \
+     CLI_FLAG, &(fo)->opt.rle, 0, 0}
 
 /* The observers of a frame (observers.h) into rq, with the trace's cap
  * and the heat map's metric as given (checked after parsing). */

@@ -38,7 +38,11 @@
     X(polls, "poll_cycles", false, "between-triangle message checks (DPFS)")                       \
     X(tris_walked, "triangle_walk_cycles", true,                                                   \
       "scene triangles the node's triangle loop stepped through, its own and "                     \
-      "the others': the whole scene once a frame")
+      "the others': the whole scene once a frame")                                                 \
+    X(rle_runs_encoded, "rle_encode_run_cycles", false, "--rle: runs encoded into messages sent")  \
+    X(rle_pix_encoded, "rle_encode_pixel_cycles", false, "--rle: pixels encoded into runs")        \
+    X(rle_runs_decoded, "rle_decode_run_cycles", false, "--rle: runs decoded from messages taken") \
+    X(rle_pix_decoded, "rle_decode_pixel_cycles", false, "--rle: pixels decoded from runs")
 
 /* What a node did: the rasterizer's counts plus the composition's own. */
 typedef struct comp_counts {
@@ -63,6 +67,7 @@ typedef struct comp_options {
      * product P); nk = 0: chosen from the mesh shape (comp_factors_default) */
     int k[COMP_MAX_FACTORS];
     int nk;
+    bool rle; /* pixel messages run-length encoded (pixmsg.c)     */
 } comp_options;
 
 #define COMP_DEFAULT_BUFFER_PIXELS 512

@@ -7,6 +7,14 @@
  * (isend) and hand the payload over (NX_GIVE); the node memory a send
  * buffer occupies stays declared until the send completes. Received
  * payloads are declared while the node holds them.
+ *
+ * With comp_options.rle a message travels run-length encoded: each run of
+ * records that are consecutive along a scanline (same y, x one more than
+ * the last record's) costs [pixels] rle_run_bytes, each record
+ * rle_pixel_bytes; the sender counts the runs and records it encodes, the
+ * receiver those it decodes (the host payload stays the records). Node
+ * memory still holds records (the buffers are packed, then encoded as
+ * they go out; a receiver decodes into records).
  */
 #include <stdlib.h>
 
@@ -15,6 +23,24 @@
 /* Simulated bytes of n records. */
 uint64_t comp_pixel_bytes(const comp_node *cn, size_t n) {
     return (uint64_t)n * cn->sh->mc->pix.record_bytes;
+}
+
+/* Runs of consecutive pixels along a scanline in px[0 .. n). */
+static uint64_t count_runs(const rast_pixel *px, size_t n) {
+    uint64_t runs = n > 0;
+    for (size_t i = 1; i < n; i++) runs += px[i].y != px[i - 1].y || px[i].x != px[i - 1].x + 1;
+    return runs;
+}
+
+/* See scheme.h. */
+uint64_t comp_wire_bytes(const comp_node *cn, const rast_pixel *px, size_t n, uint64_t *runs) {
+    const machine_config *mc = cn->sh->mc;
+    if (!cn->sh->opt.rle) {
+        *runs = 0;
+        return comp_pixel_bytes(cn, n);
+    }
+    *runs = count_runs(px, n);
+    return *runs * mc->pix.rle_run_bytes + (uint64_t)n * mc->pix.rle_pixel_bytes;
 }
 
 /* Wait for the oldest send in flight and release its memory. */
@@ -45,13 +71,18 @@ static void push_pending(comp_node *cn, long id, uint64_t mem) {
 /* See scheme.h. */
 void comp_send(comp_node *cn, long type, int dest, rast_pixel *px, size_t n, uint64_t mem,
                size_t max_pending) {
+    uint64_t runs, wire = comp_wire_bytes(cn, px, n, &runs);
     cn->cnt.msgs_handled++;
+    if (cn->sh->opt.rle) {
+        cn->cnt.rle_runs_encoded += runs;
+        cn->cnt.rle_pix_encoded += n;
+    }
     comp_charge(cn);
     if (!n) {
         free(px);
         px = NULL;
     }
-    long id = nx_isendx(cn->nx, type, px, n * sizeof *px, comp_pixel_bytes(cn, n), dest, NX_GIVE);
+    long id = nx_isendx(cn->nx, type, px, n * sizeof *px, wire, dest, NX_GIVE);
     push_pending(cn, id, mem);
     while (max_pending && cn->npend > max_pending) wait_oldest(cn);
 }
@@ -80,6 +111,10 @@ rast_pixel *comp_recv(comp_node *cn, long type, size_t *n, long *type_out, int *
     if (src) *src = nx_infonode(cn->nx);
     nx_mem_charge(cn->nx, comp_pixel_bytes(cn, *n), "received pixels");
     cn->cnt.msgs_handled++;
+    if (cn->sh->opt.rle) {
+        cn->cnt.rle_runs_decoded += count_runs(px, *n);
+        cn->cnt.rle_pix_decoded += *n;
+    }
     comp_charge(cn);
     return px;
 }

@@ -183,6 +183,11 @@ void comp_fail(comp_node *cn, const char *what) __attribute__((noreturn));
 /* ---- pixmsg.c ----------------------------------------------------------- */
 /* Simulated bytes of n pixel records: n * [pixels] record_bytes. */
 uint64_t comp_pixel_bytes(const comp_node *cn, size_t n);
+/* Simulated bytes a message of records px[0 .. n) takes on the wire:
+ * comp_pixel_bytes, or with --rle rle_run_bytes a run of consecutive
+ * pixels along a scanline and rle_pixel_bytes a pixel; *runs gets the
+ * runs (0 without --rle). */
+uint64_t comp_wire_bytes(const comp_node *cn, const rast_pixel *px, size_t n, uint64_t *runs);
 /* Send n records (px malloc'ed or NULL; ownership passes) to rank dest as
  * message `type`, asynchronously; one message handled. `mem` bytes of node
  * memory are released when the send completes. With more than max_pending

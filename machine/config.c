@@ -68,6 +68,8 @@ static const key_def keys[] = {
     {"nx", "msgwait_cycles", K_CYCLES, OFF(nx.msgwait), false},
     {"nx", "gsync_stage_cycles", K_CYCLES, OFF(nx.gsync_stage), false},
     {"pixels", "record_bytes", K_U64, OFF(pix.record_bytes), false},
+    {"pixels", "rle_run_bytes", K_U64, OFF(pix.rle_run_bytes), false},
+    {"pixels", "rle_pixel_bytes", K_U64, OFF(pix.rle_pixel_bytes), false},
 };
 #undef OFF
 #define NKEYS (sizeof keys / sizeof keys[0])

@@ -97,8 +97,10 @@ typedef struct machine_config {
         machine_mcycles gsync_stage;
     } nx;
 
-    struct {                   /* [pixels]                          */
-        uint64_t record_bytes; /* simulated bytes per active pixel  */
+    struct {                      /* [pixels]                          */
+        uint64_t record_bytes;    /* simulated bytes per active pixel  */
+        uint64_t rle_run_bytes;   /* --rle: bytes per run header     */
+        uint64_t rle_pixel_bytes; /* --rle: bytes per pixel of a run */
     } pix;
 
     struct { /* [costs] node compute, by key      */

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Command-line checks of the schemes after binary swap: radixk (with its
-# --k factors) and swap23 on mesh shapes that are not powers of two composites the
-# serial render exactly (frame hash) with the closed form's messages, and
-# a bad factor vector is bad input naming it. Small frames: a few seconds.
+# --k factors) and swap23 on mesh shapes that are not powers of two, and
+# --rle, composite the serial render exactly (frame hash) with the closed
+# form's messages, and a bad factor vector is bad input naming it. Small
+# frames: a few seconds.
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/lib.sh"
 
@@ -34,6 +35,15 @@ cell radixk_1x7 1x7 $((7 * 6)) --scheme radixk --k 7
 cell swap23_1x7 1x7 26 --scheme swap23
 cell swap23_3x4 3x4 48 --scheme swap23
 cell swap23_5x5 5x5 164 --scheme swap23
+
+# --rle: the same image and messages, fewer bytes for the swaps' lists
+cell dpfsl_rle 2x4 $(( 8 * (3 + 1) + 0 )) --scheme dpfsl --rle --buffer-pixels 100000
+cell bswap_rle 2x4 24 --scheme bswap --rle
+plain=$("$DS" run teapot "${SZ[@]}" --procs 8 --scheme bswap --json | grep -o '"bytes": [0-9]*')
+expect_status schemes_bswap_rle_again 0 "$DS" run teapot "${SZ[@]}" --procs 8 --scheme bswap --rle --json
+rle=$(grep -o '"bytes": [0-9]*' "$TMP/out")
+if [ "${rle#*: }" -lt "${plain#*: }" ]; then pass schemes_rle_fewer_bytes
+else fail schemes_rle_fewer_bytes "bswap --rle $rle, without $plain"; fi
 
 expect_status schemes_radixk_bad_product 2 "$DS" run teapot --procs 12 --mesh 3x4 --scheme radixk --k 4,4
 expect_match schemes_radixk_bad_product_msg "$TMP/err" "--k 4,4: the factors' product must be the 12 nodes"

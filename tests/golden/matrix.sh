@@ -69,6 +69,14 @@ if "$DS" run --help >/dev/null 2>&1; then
     done
 fi
 
+# ---- compressed pixels (--rle): the encode and decode costs and the
+# encoded bytes, on a scheme that appends while rasterizing and one that
+# swaps sorted lists
+if "$DS" run --help 2>&1 | grep -q -- '--rle'; then
+    case_ run-teapot-s8-p64-dpfsl-rle  quick deltasim run teapot --size 8 --procs 64 --scheme dpfsl --rle --json
+    case_ run-tree-s4-p8-radixk-rle    quick deltasim run tree --size 4 --procs 8 --scheme radixk --rle -o @TMP@/frame.exr --json
+fi
+
 # ---- a sweep on two host jobs: the same cells as single runs, in order
 if "$DS" sweep --help >/dev/null 2>&1; then
     case_ sweep-teapot-s8 quick deltasim sweep teapot --size 8 --schemes dpfsl,dpf --procs 8,64 --jobs 2 --csv @TMP@/sweep.csv
