@@ -136,7 +136,9 @@ typedef struct cli_frame_opts {
     {"--k", "K,K,...", "radixk: each round's group size, their product P (default from the "  \
      "mesh shape)", CLI_TEXT, &(fo)->k, 0, 0},                                                 \
     {"--rle", NULL, "pixel messages run-length encoded along scanlines (every scheme)",       \
-     CLI_FLAG, &(fo)->opt.rle, 0, 0}
+     CLI_FLAG, &(fo)->opt.rle, 0, 0},                                                          \
+    {"--hybrid-box", "N", "hybrid: triangles whose screen box holds N pixels or more go "     \
+     "sort-middle (16)", CLI_INT, &(fo)->opt.hybrid_box, 1, 1 << 30}
 
 /* The observers of a frame (observers.h) into rq, with the trace's cap
  * and the heat map's metric as given (checked after parsing). */

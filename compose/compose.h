@@ -42,7 +42,9 @@
     X(rle_runs_encoded, "rle_encode_run_cycles", false, "--rle: runs encoded into messages sent")  \
     X(rle_pix_encoded, "rle_encode_pixel_cycles", false, "--rle: pixels encoded into runs")        \
     X(rle_runs_decoded, "rle_decode_run_cycles", false, "--rle: runs decoded from messages taken") \
-    X(rle_pix_decoded, "rle_decode_pixel_cycles", false, "--rle: pixels decoded from runs")
+    X(rle_pix_decoded, "rle_decode_pixel_cycles", false, "--rle: pixels decoded from runs")        \
+    X(tris_sent, "triangle_pack_cycles", false,                                                    \
+      "hybrid: screen-space triangles packed into messages")
 
 /* What a node did: the rasterizer's counts plus the composition's own. */
 typedef struct comp_counts {
@@ -67,11 +69,14 @@ typedef struct comp_options {
      * product P); nk = 0: chosen from the mesh shape (comp_factors_default) */
     int k[COMP_MAX_FACTORS];
     int nk;
-    bool rle; /* pixel messages run-length encoded (pixmsg.c)     */
+    bool rle;       /* pixel messages run-length encoded (pixmsg.c)     */
+    int hybrid_box; /* hybrid: a triangle whose screen box holds at least
+                       this many pixels goes sort-middle (16)        */
 } comp_options;
 
 #define COMP_DEFAULT_BUFFER_PIXELS 512
 #define COMP_DEFAULT_MAX_PENDING   8
+#define COMP_DEFAULT_HYBRID_BOX    16
 
 /* Optional observers of a run (each may be NULL). They see the simulation
  * and never change it: a run with them gives the same simulated results

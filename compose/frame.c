@@ -182,6 +182,7 @@ static void shared_free(comp_shared *sh) {
     rast_regions_free(&sh->phase1);
     rast_regions_free(&sh->phase2);
     free(sh->pixel_bounds);
+    free(sh->screen_boxes);
     if (sh->ctx) rast_ctx_free((rast_ctx *)sh->ctx);
 }
 
@@ -215,6 +216,7 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
     sh.opt = cfg->opt;
     if (sh.opt.buffer_pixels <= 0) sh.opt.buffer_pixels = COMP_DEFAULT_BUFFER_PIXELS;
     if (sh.opt.max_pending <= 0) sh.opt.max_pending = COMP_DEFAULT_MAX_PENDING;
+    if (sh.opt.hybrid_box <= 0) sh.opt.hybrid_box = COMP_DEFAULT_HYBRID_BOX;
     if (comp_costs_resolve(cfg->mc, sh.price, err, errlen)) return COMP_BAD_INPUT;
     sh.poll_price = comp_count_price(sh.price, "polls");
     rast_ctx *ctx = rast_prepare(cfg->s, cfg->width, cfg->height, err, errlen);
@@ -238,6 +240,17 @@ int comp_run(const comp_config *cfg, comp_result *res, rast_frame *image, char *
             goto out;
         }
         rast_pixel_bounds(ctx, sh.pixel_bounds);
+    }
+    /* a scheme's own use of the boxes changes what it simulates: computed
+     * whatever the run-ahead */
+    if (sc->screen_boxes) {
+        sh.screen_boxes = malloc((cfg->s->ntris ? cfg->s->ntris : 1) * sizeof *sh.screen_boxes);
+        if (!sh.screen_boxes) {
+            snprintf(err, errlen, "out of memory for the screen boxes");
+            rc = COMP_FAILED;
+            goto out;
+        }
+        rast_pixel_bounds(ctx, sh.screen_boxes);
     }
     if (sc->regions(&sh, &sh.final, err, errlen)) {
         rc = COMP_BAD_INPUT;

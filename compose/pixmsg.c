@@ -101,6 +101,43 @@ void comp_wait_sends(comp_node *cn) {
     while (cn->npend) wait_oldest(cn);
 }
 
+/* Simulated bytes of n screen-space triangles. */
+static uint64_t tri_bytes(const comp_node *cn, size_t n) {
+    return (uint64_t)n * cn->sh->mc->pix.screen_triangle_bytes;
+}
+
+/* See scheme.h. */
+void comp_send_tris(comp_node *cn, long type, int dest, uint32_t *tris, size_t n) {
+    uint64_t wire = tri_bytes(cn, n);
+    cn->cnt.msgs_handled++;
+    comp_charge(cn);
+    if (!n) {
+        free(tris);
+        tris = NULL;
+    }
+    nx_mem_charge(cn->nx, wire, "triangle messages");
+    long id = nx_isendx(cn->nx, type, tris, n * sizeof *tris, wire, dest, NX_GIVE);
+    push_pending(cn, id, wire);
+}
+
+/* See scheme.h. */
+uint32_t *comp_recv_tris(comp_node *cn, long type, size_t *n) {
+    size_t host = 0;
+    uint32_t *t = nx_crecv_take(cn->nx, type, &host);
+    if (host % sizeof *t) comp_fail(cn, "a triangle message of a partial record");
+    *n = host / sizeof *t;
+    nx_mem_charge(cn->nx, tri_bytes(cn, *n), "received triangles");
+    cn->cnt.msgs_handled++;
+    comp_charge(cn);
+    return t;
+}
+
+/* See scheme.h. */
+void comp_recv_tris_done(comp_node *cn, uint32_t *tris, size_t n) {
+    nx_mem_release(cn->nx, tri_bytes(cn, n));
+    free(tris);
+}
+
 /* See scheme.h. */
 rast_pixel *comp_recv(comp_node *cn, long type, size_t *n, long *type_out, int *src) {
     size_t host = 0;

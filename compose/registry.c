@@ -9,11 +9,13 @@
 #include "compose/scheme.h"
 
 extern const comp_scheme comp_scheme_dpf, comp_scheme_dpfl, comp_scheme_dpfs, comp_scheme_dpfsl,
-    comp_scheme_direct, comp_scheme_bswap, comp_scheme_radixk, comp_scheme_swap23;
+    comp_scheme_direct, comp_scheme_bswap, comp_scheme_radixk, comp_scheme_swap23,
+    comp_scheme_hybrid;
 
 static const comp_scheme *const table[] = {
-    &comp_scheme_dpf,    &comp_scheme_dpfl,  &comp_scheme_dpfs,   &comp_scheme_dpfsl,
-    &comp_scheme_direct, &comp_scheme_bswap, &comp_scheme_radixk, &comp_scheme_swap23,
+    &comp_scheme_dpf,    &comp_scheme_dpfl,   &comp_scheme_dpfs,
+    &comp_scheme_dpfsl,  &comp_scheme_direct, &comp_scheme_bswap,
+    &comp_scheme_radixk, &comp_scheme_swap23, &comp_scheme_hybrid,
 };
 static const int ntable = (int)(sizeof table / sizeof table[0]);
 

@@ -36,6 +36,8 @@ struct comp_scheme {
     void (*node)(comp_node *cn);
     /* Whether node programs read sh->pixel_bounds (computed for them). */
     bool pixel_bounds;
+    /* Whether node programs read sh->screen_boxes (always computed). */
+    bool screen_boxes;
 };
 
 /* What every node of a frame shares (read-only in node programs, except
@@ -65,6 +67,10 @@ struct comp_shared {
      * else NULL. Host work, not simulated: what a node may use to bound
      * how soon it could send. */
     uint16_t *pixel_bounds;
+    /* The same bounds (each triangle's screen box in pixels, saturated at
+     * 65535) for a scheme whose simulated work depends on them (hybrid);
+     * else NULL. */
+    uint16_t *screen_boxes;
 };
 
 /* Storage a node program owns (see owned.c): what frees it, and it. */
@@ -203,6 +209,15 @@ rast_pixbuf *comp_bufs_new(size_t n);
 void comp_bufs_free(rast_pixbuf *b, size_t n);
 /* Wait for every send in flight and release its memory. */
 void comp_wait_sends(comp_node *cn);
+/* Send n screen-space triangles (their scene indices in tris, malloc'ed
+ * or NULL; ownership passes) to rank dest as message `type`, as comp_send
+ * sends pixels: one message handled, n * [pixels] screen_triangle_bytes
+ * simulated, held in node memory until the send completes. */
+void comp_send_tris(comp_node *cn, long type, int dest, uint32_t *tris, size_t n);
+/* Blocking receive of a triangle message of `type`; one message handled,
+ * its size held in node memory until comp_recv_tris_done. */
+uint32_t *comp_recv_tris(comp_node *cn, long type, size_t *n);
+void comp_recv_tris_done(comp_node *cn, uint32_t *tris, size_t n);
 /* Blocking receive of a pixel message of `type` (NX_ANY: any); one message
  * handled; its simulated size is held in node memory until comp_recv_done.
  * *n gets the record count, *type_out and *src (may be NULL) what came. */

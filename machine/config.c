@@ -70,6 +70,7 @@ static const key_def keys[] = {
     {"pixels", "record_bytes", K_U64, OFF(pix.record_bytes), false},
     {"pixels", "rle_run_bytes", K_U64, OFF(pix.rle_run_bytes), false},
     {"pixels", "rle_pixel_bytes", K_U64, OFF(pix.rle_pixel_bytes), false},
+    {"pixels", "screen_triangle_bytes", K_U64, OFF(pix.screen_triangle_bytes), false},
 };
 #undef OFF
 #define NKEYS (sizeof keys / sizeof keys[0])

@@ -97,10 +97,11 @@ typedef struct machine_config {
         machine_mcycles gsync_stage;
     } nx;
 
-    struct {                      /* [pixels]                          */
-        uint64_t record_bytes;    /* simulated bytes per active pixel  */
-        uint64_t rle_run_bytes;   /* --rle: bytes per run header     */
-        uint64_t rle_pixel_bytes; /* --rle: bytes per pixel of a run */
+    struct {                            /* [pixels]                          */
+        uint64_t record_bytes;          /* simulated bytes per active pixel  */
+        uint64_t rle_run_bytes;         /* --rle: bytes per run header     */
+        uint64_t rle_pixel_bytes;       /* --rle: bytes per pixel of a run */
+        uint64_t screen_triangle_bytes; /* hybrid: a triangle sent   */
     } pix;
 
     struct { /* [costs] node compute, by key      */

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Command-line checks of the schemes after binary swap: radixk (with its
-# --k factors) and swap23 on mesh shapes that are not powers of two, and
-# --rle, composite the serial render exactly (frame hash) with the closed
-# form's messages, and a bad factor vector is bad input naming it. Small
-# frames: a few seconds.
+# --k factors), swap23 and hybrid on mesh shapes that are not powers of
+# two, and --rle, composite the serial render exactly (frame hash) with
+# the closed form's messages; a bad factor vector or threshold is bad
+# input naming it. Small frames: a few seconds.
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/lib.sh"
 
@@ -35,6 +35,12 @@ cell radixk_1x7 1x7 $((7 * 6)) --scheme radixk --k 7
 cell swap23_1x7 1x7 26 --scheme swap23
 cell swap23_3x4 3x4 48 --scheme swap23
 cell swap23_5x5 5x5 164 --scheme swap23
+
+# hybrid: 2 (C - 1) + (R - 1) messages a node, at several thresholds
+cell hybrid_3x4 3x4 $((12 * (6 + 2))) --scheme hybrid
+cell hybrid_3x4_all 3x4 $((12 * (6 + 2))) --scheme hybrid --hybrid-box 1
+cell hybrid_1x7_rle 1x7 $((7 * 12)) --scheme hybrid --rle --hybrid-box 4
+expect_status schemes_hybrid_bad_box 2 "$DS" run teapot --procs 8 --scheme hybrid --hybrid-box 0
 
 # --rle: the same image and messages, fewer bytes for the swaps' lists
 cell dpfsl_rle 2x4 $(( 8 * (3 + 1) + 0 )) --scheme dpfsl --rle --buffer-pixels 100000

@@ -129,7 +129,8 @@ Test(compose, other_shapes_match_serial, .init = setup, .fini = teardown, .timeo
 }
 
 /* Every record sent is merged exactly once (or re-packed by DPFS and sent
- * again): bytes = record_bytes x (appended + packed); merged = appended for
+ * again): bytes = record_bytes x (appended + packed), plus the hybrid's
+ * screen_triangle_bytes a triangle sent; merged = appended for
  * the DPFS family (whose appends are its first sends and whose re-packs
  * are received once more), merged = packed for the others. */
 Test(compose, pixels_are_conserved, .init = setup, .fini = teardown) {
@@ -140,7 +141,9 @@ Test(compose, pixels_are_conserved, .init = setup, .fini = teardown) {
             run(&tree, SCHEME(k), shape[i][0], shape[i][1], &r, NULL);
             const comp_counts *c = &r.total;
             bool dpfs = !strncmp(SCHEME(k), "dpfs", 4);
-            cr_expect_eq(r.bytes, mc.pix.record_bytes * (c->r.pix_appended + c->pix_packed),
+            cr_expect_eq(r.bytes,
+                         mc.pix.record_bytes * (c->r.pix_appended + c->pix_packed) +
+                             mc.pix.screen_triangle_bytes * c->tris_sent,
                          "%s %dx%d: bytes", SCHEME(k), shape[i][0], shape[i][1]);
             if (dpfs) {
                 cr_expect_eq(c->r.pix_merged, c->r.pix_appended, "%s: merged vs appended",
@@ -227,6 +230,8 @@ Test(compose, messages_and_breakdown, .init = setup, .fini = teardown) {
         else if (!strcmp(SCHEME(k), "direct")) cr_expect_eq(r.messages, (uint64_t)P * (P - 1));
         else if (!strcmp(SCHEME(k), "bswap") || !strcmp(SCHEME(k), "swap23"))
             cr_expect_eq(r.messages, (uint64_t)P * 5, "%s", SCHEME(k));
+        else if (!strcmp(SCHEME(k), "hybrid")) /* triangles and pixels, then pixels */
+            cr_expect_eq(r.messages, (uint64_t)P * (2 * (C - 1) + (R - 1)));
         else if (!strcmp(SCHEME(k), "radixk")) /* factors 4, 2 (C) and 4 (R) */
             cr_expect_eq(r.messages, (uint64_t)P * (3 + 1 + 3));
         else cr_expect_geq(r.messages, two_phase, "%s", SCHEME(k));

@@ -66,7 +66,7 @@ static const int shapes[][2] = {{2, 4}, {3, 4}, {1, 7}, {4, 6}, {5, 5}, {8, 8}};
 
 /* Every scheme with --rle, on every shape it takes, both scenes: the
  * serial image; the messages of the run without it; bytes = run bytes x
- * runs + pixel bytes x pixels, every run and pixel encoded once decoded
+ * runs + pixel bytes x pixels (+ the hybrid's triangles), every run and pixel encoded once decoded
  * once; without --rle nothing is encoded. */
 Test(rle, every_scheme_matches_serial_and_counts_its_bytes, .init = setup, .fini = teardown,
      .timeout = 60) {
@@ -85,11 +85,14 @@ Test(rle, every_scheme_matches_serial_and_counts_its_bytes, .init = setup, .fini
                           name, R, C);
                 const comp_counts *t = &b.total;
                 cr_expect_eq(b.messages, a.messages, "%s %dx%d", name, R, C);
+                /* the hybrid's triangle messages are not encoded */
+                uint64_t tri = t->tris_sent * mc.pix.screen_triangle_bytes;
+                cr_expect_eq(t->tris_sent, a.total.tris_sent, "%s", name);
                 cr_expect_eq(b.bytes,
                              t->rle_runs_encoded * mc.pix.rle_run_bytes +
-                                 t->rle_pix_encoded * mc.pix.rle_pixel_bytes,
+                                 t->rle_pix_encoded * mc.pix.rle_pixel_bytes + tri,
                              "%s %dx%d: bytes", name, R, C);
-                cr_expect_eq(t->rle_pix_encoded, a.bytes / mc.pix.record_bytes, "%s", name);
+                cr_expect_eq(t->rle_pix_encoded, (a.bytes - tri) / mc.pix.record_bytes, "%s", name);
                 cr_expect_eq(t->rle_runs_decoded, t->rle_runs_encoded, "%s", name);
                 cr_expect_eq(t->rle_pix_decoded, t->rle_pix_encoded, "%s", name);
                 cr_expect(t->rle_runs_encoded > 0 && t->rle_runs_encoded <= t->rle_pix_encoded,
