@@ -109,7 +109,7 @@ static void progress(const char *label, const exp_cell *c, int done, int n) {
     else if (!c->r.fits) snprintf(what, sizeof what, "does not fit");
     else snprintf(what, sizeof what, "%.0f triangles/s", exp_cell_rate(c));
     fprintf(stderr, "%s[%d/%d] %s %s P=%d: %s\n", label ? label : "", done, n, c->scene_name,
-            c->scheme, c->procs, what);
+            exp_cell_name(c), c->procs, what);
 }
 
 /* The pool: each worker's pid (0: none) and pipes, and the cell it runs
@@ -226,8 +226,9 @@ static void lost(pool *p, int w, queue *q, exp_cell *cells) {
         death_note(status, cells[c].r.note, sizeof cells[c].r.note);
         bool again = ++q->lost[c] < 2 && q->nagain < MAX_JOBS;
         if (again) q->again[q->nagain++] = c;
-        fprintf(stderr, "deltasim: %s %s P=%d: %s%s\n", cells[c].scene_name, cells[c].scheme,
-                cells[c].procs, cells[c].r.note, again ? "; running it once more" : "");
+        fprintf(stderr, "deltasim: %s %s P=%d: %s%s\n", cells[c].scene_name,
+                exp_cell_name(&cells[c]), cells[c].procs, cells[c].r.note,
+                again ? "; running it once more" : "");
     }
     /* each cell can cost two workers at the most: more deaths than that
      * are workers that die as they start, and the pool gives up on them */

@@ -46,6 +46,7 @@ typedef struct exp_cell {
     const scene *s;
     const char *scene_name; /* as the command line spells it          */
     const char *scheme;
+    const char *label;     /* as printed ("bswap+rle"); NULL: scheme  */
     int procs, rows, cols; /* rows/cols 0: the machine's default      */
     int deal;
     int width, height;        /* image size; 0, 0: the scene's view      */
@@ -63,6 +64,14 @@ typedef struct exp_cell {
  * is waited for, every pipe closed). */
 int exp_run_cells(exp_cell *cells, int n, const machine_config *mc, int jobs, const char *label,
                   bool quiet);
+/* A cell's name in outputs: its label, else its scheme. */
+static inline const char *exp_cell_name(const exp_cell *c) {
+    return c->label ? c->label : c->scheme;
+}
+/* A sweep's scheme item: NAME, or NAME+rle for NAME with --rle (set in
+ * *opt). Returns the registered name (NULL: none), so that one sweep
+ * holds a scheme with and without compressed pixels. */
+const char *exp_scheme_variant(const char *item, comp_options *opt);
 /* Triangles per second of a cell that ran and fits (0 otherwise). */
 double exp_cell_rate(const exp_cell *c);
 /* Simulated picoseconds as seconds, the one conversion every output uses. */

@@ -12,6 +12,21 @@
 #include "io/csv.h"
 
 /* See experiments.h. */
+const char *exp_scheme_variant(const char *item, comp_options *opt) {
+    size_t n = strlen(item), suffix = strlen("+rle");
+    bool rle = n > suffix && !strcmp(item + n - suffix, "+rle");
+    if (rle) n -= suffix;
+    for (int i = 0; i < comp_scheme_count(); i++) {
+        const char *name = comp_scheme_name(i);
+        if (strlen(name) == n && !strncmp(name, item, n)) {
+            opt->rle = opt->rle || rle;
+            return name;
+        }
+    }
+    return NULL;
+}
+
+/* See experiments.h. */
 int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_config *mc, char *err,
                     size_t errlen) {
     memset(sw, 0, sizeof *sw);
@@ -38,14 +53,17 @@ int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_con
     for (int v = 0; v < nv; v++)
         for (int k = 0; k < spec->nschemes; k++)
             for (int p = 0; p < spec->nprocs; p++, c++) {
+                comp_options opt = spec->opt;
+                const char *item = spec->schemes[k], *name = exp_scheme_variant(item, &opt);
                 *c = (exp_cell){.s = spec->s,
                                 .scene_name = spec->s->name,
-                                .scheme = spec->schemes[k],
+                                .scheme = name ? name : item,
+                                .label = name && strcmp(name, item) ? item : NULL,
                                 .procs = spec->procs[p],
                                 .deal = spec->deal,
                                 .width = spec->width,
                                 .height = spec->height,
-                                .opt = spec->opt,
+                                .opt = opt,
                                 .mc = &sw->mcs[v]};
                 if (machine_choose_shape(&sw->mcs[v], c->procs, NULL, &c->rows, &c->cols, err,
                                          errlen) ||
@@ -68,8 +86,8 @@ int exp_sweep_run(exp_sweep *sw, int jobs, char *err, size_t errlen) {
         if (!c->r.status) continue;
         failed++;
         if (at < errlen)
-            at += (size_t)snprintf(err + at, errlen - at, "%s P=%d: %s; ", c->scheme, c->procs,
-                                   c->r.note);
+            at += (size_t)snprintf(err + at, errlen - at, "%s P=%d: %s; ", exp_cell_name(c),
+                                   c->procs, c->r.note);
     }
     if (at < errlen) snprintf(err + at, errlen - at, "%d of %d cells failed", failed, sw->ncells);
     return -1;
@@ -81,11 +99,17 @@ static const char *value_of(const exp_sweep *sw, int i) {
     return sw->spec.set_values[i / (sw->spec.nschemes * sw->spec.nprocs)];
 }
 
-/* See experiments.h. */
+/* See experiments.h. The scheme column is 8 wide, or as wide as the
+ * longest name ("hybrid+rle"). */
 void exp_sweep_print_text(const exp_sweep *sw, FILE *f) {
     const char *key = sw->spec.set_key;
+    int w = 8;
+    for (int i = 0; i < sw->ncells; i++) {
+        int n = (int)strlen(exp_cell_name(&sw->cells[i]));
+        w = n > w ? n : w;
+    }
     if (key) fprintf(f, "%-24s ", key);
-    fprintf(f, "%-8s %6s %7s %14s %12s %12s %12s %12s %9s %12s %5s\n", "scheme", "procs", "mesh",
+    fprintf(f, "%-*s %6s %7s %14s %12s %12s %12s %12s %9s %12s %5s\n", w, "scheme", "procs", "mesh",
             "tri_per_s", "frame_s", "render_s", "compose_s", "idle_s", "messages", "bytes", "fits");
     for (int i = 0; i < sw->ncells; i++) {
         const exp_cell *c = &sw->cells[i];
@@ -93,12 +117,12 @@ void exp_sweep_print_text(const exp_sweep *sw, FILE *f) {
         snprintf(mesh, sizeof mesh, "%dx%d", c->r.rows, c->r.cols);
         if (key) fprintf(f, "%-24s ", value_of(sw, i));
         if (c->r.status) { /* the finished cells are kept; this one says it failed */
-            fprintf(f, "%-8s %6d %7s %14s %12s %12s %12s %12s %9s %12s %5s\n", c->scheme, c->procs,
-                    "-", "-", "-", "-", "-", "-", "-", "-", "failed");
+            fprintf(f, "%-*s %6d %7s %14s %12s %12s %12s %12s %9s %12s %5s\n", w, exp_cell_name(c),
+                    c->procs, "-", "-", "-", "-", "-", "-", "-", "-", "failed");
             continue;
         }
-        fprintf(f, "%-8s %6d %7s %14.0f %12.6f %12.6f %12.6f %12.6f %9llu %12llu %5s\n", c->scheme,
-                c->procs, mesh, exp_cell_rate(c), exp_seconds(c->r.frame_ps),
+        fprintf(f, "%-*s %6d %7s %14.0f %12.6f %12.6f %12.6f %12.6f %9llu %12llu %5s\n", w,
+                exp_cell_name(c), c->procs, mesh, exp_cell_rate(c), exp_seconds(c->r.frame_ps),
                 exp_seconds(c->r.render_ps), exp_seconds(c->r.compose_ps),
                 exp_seconds(c->r.idle_ps), (unsigned long long)c->r.messages,
                 (unsigned long long)c->r.bytes, c->r.fits ? "yes" : "no");
@@ -128,7 +152,7 @@ void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
         const exp_cell *c = &sw->cells[i];
         bool ran = c->r.status == 0, fits = ran && c->r.fits;
         io_csv_field(f, c->scene_name);
-        fprintf(f, ",%s,%d", c->scheme, c->procs);
+        fprintf(f, ",%s,%d", exp_cell_name(c), c->procs);
         number_col(f, fits, exp_cell_rate(c));
         number_col(f, fits, exp_seconds(c->r.frame_ps));
         number_col(f, fits, exp_seconds(c->r.render_ps));

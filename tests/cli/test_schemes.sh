@@ -51,6 +51,13 @@ rle=$(grep -o '"bytes": [0-9]*' "$TMP/out")
 if [ "${rle#*: }" -lt "${plain#*: }" ]; then pass schemes_rle_fewer_bytes
 else fail schemes_rle_fewer_bytes "bswap --rle $rle, without $plain"; fi
 
+# a sweep holds a scheme with and without --rle (NAME+rle), each as its run
+expect_status schemes_sweep_rle 0 "$DS" sweep teapot "${SZ[@]}" --schemes bswap,bswap+rle --procs 8 --csv "$TMP/rle.csv"
+expect_eq schemes_sweep_rle_rows "$(cut -d, -f2,13 "$TMP/rle.csv" | tail -n +2 | tr '\n' ' ')" \
+    "bswap,${plain#*: } bswap+rle,${rle#*: } "
+expect_status schemes_sweep_bad_variant 2 "$DS" sweep teapot --schemes bswap+zip --procs 8
+expect_match schemes_sweep_bad_variant_msg "$TMP/err" "unknown scheme 'bswap\+zip'"
+
 expect_status schemes_radixk_bad_product 2 "$DS" run teapot --procs 12 --mesh 3x4 --scheme radixk --k 4,4
 expect_match schemes_radixk_bad_product_msg "$TMP/err" "--k 4,4: the factors' product must be the 12 nodes"
 expect_status schemes_radixk_bad_k 2 "$DS" run teapot --procs 12 --mesh 3x4 --scheme radixk --k 4,one

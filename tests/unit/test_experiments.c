@@ -805,3 +805,18 @@ Test(experiments, the_networks_benchmarks, .init = setup, .fini = teardown) {
     cr_assert_eq(exp_exchange_run(&mc, 2, 4, 4096, &y, err, sizeof err), 0, "%s", err);
     cr_expect_eq(memcmp(&x, &y, sizeof x), 0, "the same run twice");
 }
+
+/* A sweep's scheme item NAME+rle is NAME with --rle, named so in its
+ * outputs; an unknown name or variant is none. */
+Test(experiments, scheme_variants) {
+    comp_options o = {0};
+    cr_expect_str_eq(exp_scheme_variant("bswap", &o), "bswap");
+    cr_expect(!o.rle);
+    cr_expect_str_eq(exp_scheme_variant("hybrid+rle", &o), "hybrid");
+    cr_expect(o.rle);
+    comp_options p = {0};
+    cr_expect_null(exp_scheme_variant("bswap+zip", &p));
+    cr_expect_null(exp_scheme_variant("+rle", &p));
+    cr_expect_null(exp_scheme_variant("nosuch+rle", &p));
+    cr_expect(!p.rle);
+}
