@@ -75,7 +75,7 @@ static void print_exchange(const machine_config *mc, int rows, int cols, uint64_
 
 /* Run `deltasim net`; exit status per cli.h. */
 int cmd_net(int argc, char **argv) {
-    if (argc > 1 && !strcmp(argv[1], "traffic")) return cmd_net_traffic(argc - 1, argv + 1);
+    if (argc > 1 && !strcmp(argv[1], "traffic")) return cli_net_traffic(argc - 1, argv + 1);
     const char *test = NULL, *sizes_text = NULL, *mesh = NULL;
     cli_machine_opts mo = {0};
     int hops = 1, procs = 0, bytes = 32768;

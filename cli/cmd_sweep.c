@@ -21,7 +21,8 @@ int cmd_sweep(int argc, char **argv) {
     int jobs = 2;
     exp_sweep_dist d = {.so = &so};
     const cli_opt own[] = {
-        {"--schemes", "a,b", "the schemes, in the order of the results", CLI_TEXT, &schemes, 0, 0},
+        {"--schemes", "a,b", "the schemes, in the order of the results (NAME+rle: with --rle)",
+         CLI_TEXT, &schemes, 0, 0},
         {"--procs", "P1,P2", "the processor counts", CLI_TEXT, &procs, 0, 0},
         {"--set-sweep", "KEY=V1,V2", "one machine key over values, each set as --set does",
          CLI_TEXT, &set_sweep, 0, 0},
@@ -54,12 +55,11 @@ int cmd_sweep(int argc, char **argv) {
     char err[8192];
     if (exp_sweep_lists(&sp, schemes, procs, set_sweep, err, sizeof err))
         return cli_error("%s", err), CLI_USAGE;
-    if (cli_machine_load(&mo, &mc)) return CLI_USAGE;
+    if (cli_comp_options(&fo, &sp.opt) || cli_machine_load(&mo, &mc)) return CLI_USAGE;
     scene s;
     if (cli_scene_load(&so, &s)) return CLI_USAGE;
     sp.s = &s;
     sp.deal = scene_deal_granularity(&so);
-    sp.opt = cli_comp_options(&fo);
     cli_frame_size(&fo, &s, &sp.width, &sp.height);
     d.sets = mo.set.item, d.nsets = mo.set.n, d.max_host_bytes = ho.max_bytes;
     static exp_sweep sw;

@@ -43,7 +43,7 @@ static int parse_hotspots(const cli_spec *spec, const char *text, int nodes, exp
 }
 
 /* Run `deltasim net traffic` (argv[0] is "traffic"); exit status per cli.h. */
-int cmd_net_traffic(int argc, char **argv) {
+int cli_net_traffic(int argc, char **argv) {
     const char *pattern = "uniform", *loads = NULL, *mesh = NULL, *csv = NULL, *png = NULL;
     const char *hot = NULL;
     cli_machine_opts mo = {0};

@@ -38,7 +38,13 @@
     X(polls, "poll_cycles", false, "between-triangle message checks (DPFS)")                       \
     X(tris_walked, "triangle_walk_cycles", true,                                                   \
       "scene triangles the node's triangle loop stepped through, its own and "                     \
-      "the others': the whole scene once a frame")
+      "the others': the whole scene once a frame")                                                 \
+    X(rle_runs_encoded, "rle_encode_run_cycles", false, "--rle: runs encoded into messages sent")  \
+    X(rle_pix_encoded, "rle_encode_pixel_cycles", false, "--rle: pixels encoded into runs")        \
+    X(rle_runs_decoded, "rle_decode_run_cycles", false, "--rle: runs decoded from messages taken") \
+    X(rle_pix_decoded, "rle_decode_pixel_cycles", false, "--rle: pixels decoded from runs")        \
+    X(tris_sent, "triangle_pack_cycles", false,                                                    \
+      "hybrid: screen-space triangles packed into messages")
 
 /* What a node did: the rasterizer's counts plus the composition's own. */
 typedef struct comp_counts {
@@ -48,6 +54,9 @@ typedef struct comp_counts {
 #undef COMP_COUNT_FIELD
 } comp_counts;
 
+/* Most rounds a factor vector can have (2^24 nodes at most). */
+#define COMP_MAX_FACTORS 24
+
 /* Scheme parameters; 0 means the documented default. */
 typedef struct comp_options {
     int buffer_pixels; /* DPFS family: records per A/B buffer (512)     */
@@ -56,10 +65,18 @@ typedef struct comp_options {
     bool no_run_ahead; /* a check: run without the host-speed machinery
                           (quiet promises, pixel bounds, prefetch); the
                           simulated results are the same                */
+    /* radixk: the factor vector, one group size a round (nk of them, their
+     * product P); nk = 0: chosen from the mesh shape (comp_factors_default) */
+    int k[COMP_MAX_FACTORS];
+    int nk;
+    bool rle;       /* pixel messages run-length encoded (pixmsg.c)     */
+    int hybrid_box; /* hybrid: a triangle whose screen box holds at least
+                       this many pixels goes sort-middle (16)        */
 } comp_options;
 
 #define COMP_DEFAULT_BUFFER_PIXELS 512
 #define COMP_DEFAULT_MAX_PENDING   8
+#define COMP_DEFAULT_HYBRID_BOX    16
 
 /* Optional observers of a run (each may be NULL). They see the simulation
  * and never change it: a run with them gives the same simulated results
@@ -135,6 +152,15 @@ uint64_t comp_cost_mcycles(const machine_config *mc, const comp_counts *c);
 int comp_check_machine(const machine_config *mc, char *err, size_t errlen);
 /* a += b, every count. */
 void comp_counts_add(comp_counts *a, const comp_counts *b);
+
+/* Parse a factor vector "4,4,2" (each factor 2 .. 65536, at most
+ * COMP_MAX_FACTORS of them) into o->k, o->nk (factors.c). 0, or -1 with a
+ * message naming the value. */
+int comp_factors_parse(const char *text, comp_options *o, char *err, size_t errlen);
+/* The default factors of an R x C mesh (factors.c, docs/compose.md): C's
+ * then R's, each split into its prime factors, smallest first, multiplied
+ * together while the product stays at most 4. Returns their count. */
+int comp_factors_default(int rows, int cols, int *k);
 
 /* The registered schemes (registry.c). */
 typedef struct comp_scheme comp_scheme;

@@ -36,6 +36,8 @@ struct comp_scheme {
     void (*node)(comp_node *cn);
     /* Whether node programs read sh->pixel_bounds (computed for them). */
     bool pixel_bounds;
+    /* Whether node programs read sh->screen_boxes (always computed). */
+    bool screen_boxes;
 };
 
 /* What every node of a frame shares (read-only in node programs, except
@@ -65,6 +67,10 @@ struct comp_shared {
      * else NULL. Host work, not simulated: what a node may use to bound
      * how soon it could send. */
     uint16_t *pixel_bounds;
+    /* The same bounds (each triangle's screen box in pixels, saturated at
+     * 65535) for a scheme whose simulated work depends on them (hybrid);
+     * else NULL. */
+    uint16_t *screen_boxes;
 };
 
 /* Storage a node program owns (see owned.c): what frees it, and it. */
@@ -183,6 +189,11 @@ void comp_fail(comp_node *cn, const char *what) __attribute__((noreturn));
 /* ---- pixmsg.c ----------------------------------------------------------- */
 /* Simulated bytes of n pixel records: n * [pixels] record_bytes. */
 uint64_t comp_pixel_bytes(const comp_node *cn, size_t n);
+/* Simulated bytes a message of records px[0 .. n) takes on the wire:
+ * comp_pixel_bytes, or with --rle rle_run_bytes a run of consecutive
+ * pixels along a scanline and rle_pixel_bytes a pixel; *runs gets the
+ * runs (0 without --rle). */
+uint64_t comp_wire_bytes(const comp_node *cn, const rast_pixel *px, size_t n, uint64_t *runs);
 /* Send n records (px malloc'ed or NULL; ownership passes) to rank dest as
  * message `type`, asynchronously; one message handled. `mem` bytes of node
  * memory are released when the send completes. With more than max_pending
@@ -198,6 +209,15 @@ rast_pixbuf *comp_bufs_new(size_t n);
 void comp_bufs_free(rast_pixbuf *b, size_t n);
 /* Wait for every send in flight and release its memory. */
 void comp_wait_sends(comp_node *cn);
+/* Send n screen-space triangles (their scene indices in tris, malloc'ed
+ * or NULL; ownership passes) to rank dest as message `type`, as comp_send
+ * sends pixels: one message handled, n * [pixels] screen_triangle_bytes
+ * simulated, held in node memory until the send completes. */
+void comp_send_tris(comp_node *cn, long type, int dest, uint32_t *tris, size_t n);
+/* Blocking receive of a triangle message of `type`; one message handled,
+ * its size held in node memory until comp_recv_tris_done. */
+uint32_t *comp_recv_tris(comp_node *cn, long type, size_t *n);
+void comp_recv_tris_done(comp_node *cn, uint32_t *tris, size_t n);
 /* Blocking receive of a pixel message of `type` (NX_ANY: any); one message
  * handled; its simulated size is held in node memory until comp_recv_done.
  * *n gets the record count, *type_out and *src (may be NULL) what came. */
@@ -256,6 +276,43 @@ void comp_ahead_init(comp_ahead *a, comp_node *cn, const rast_pixbuf *bufs, size
                      size_t cap);
 /* Before the node's i-th triangle (calls in increasing i, one each). */
 void comp_ahead_next(comp_ahead *a, size_t i);
+
+/* ---- sparse.c ------------------------------------------------------------- */
+/* The sparse images of the swap schemes (radixk, swap23): a node's image
+ * is the list of its active pixels sorted by position y * W + x. */
+typedef struct comp_rect {
+    int x0, y0, x1, y1; /* x1, y1 exclusive */
+} comp_rect;
+/* Piece j of k of r cut across its longer side (x on a tie) at
+ * floor(i n / k): piece 0 is the left or top. */
+comp_rect comp_rect_piece(comp_rect r, int k, int j);
+/* A final map from one rectangle per rank (empty ones own nothing; the
+ * rectangles must tile the image). 0, or -1 with a reason. */
+int comp_map_rects(const comp_shared *sh, const comp_rect *rs, rast_regions *final, char *err,
+                   size_t n);
+/* Interval t of n of the positions y * W + x of a W x H image:
+ * [floor(t N / n), floor((t + 1) N / n)), N = W H, into *lo, *hi. */
+void comp_interval(int64_t npix, int n, int t, int64_t *lo, int64_t *hi);
+/* A final map from the P intervals comp_interval cuts, interval t owned by
+ * rank order[t]. 0, or -1 with a reason. */
+int comp_map_intervals(const comp_shared *sh, const int *order, rast_regions *final, char *err,
+                       size_t n);
+/* Merge sorted list b (nb records) into sorted list *a, the smaller key
+ * winning where both hold a position; *tmp is scratch, swapped with *a.
+ * Host work only (the scheme counts the merge). */
+void comp_sorted_merge(comp_node *cn, rast_pixbuf *a, const rast_pixel *b, size_t nb,
+                       rast_pixbuf *tmp);
+/* Send each group member its part of a sorted list and merge what comes
+ * back: the round the swap schemes share. parts[j] holds the records for
+ * member j (parts[self] is what the node keeps; the list is sorted), dest[j]
+ * its rank, send[j] whether a message goes to it (empty ones too), nrecv
+ * the messages to take. Counts the scan (each non-empty part's active
+ * bounding rectangle, as bswap) and the packing as Render, then sends in the order self + 1, self +
+ * 2, ... (mod n) with type `type`, receives nrecv messages of that type in arrival order, merges
+ * each into parts[self] (counted) and waits for the sends. On return parts[self] holds the node's
+ * list; the others are empty. */
+void comp_swap_round(comp_node *cn, long type, int n, int self, const int *dest, const bool *send,
+                     int nrecv, rast_pixbuf *parts, rast_pixbuf *tmp);
 
 /* ---- the schemes' node programs, for their variants ---------------------- */
 void comp_dpf_node(comp_node *cn);

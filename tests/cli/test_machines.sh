@@ -50,3 +50,13 @@ if [ -s "$TMP/d.json" ] && cmp -s "$TMP/d.json" "$TMP/b.json"; then
 else
     fail machines_delta_partition_same_numbers "$(diff "$TMP/d.json" "$TMP/b.json" | head -c 300)"
 fi
+
+# the BookSim2 reference file has the Delta's nodes: from [nx] on it is
+# delta.ini without the calibration record
+f=machine/booksim-mesh16.ini
+if cmp -s <(sed -n '/^\[nx\]/,$p' "$f") \
+    <(sed -n '/^\[nx\]/,$p' machine/delta.ini | sed '/^; >>> calibration/,/^; <<< calibration/d'); then
+    pass machines_booksim_delta_nodes
+else
+    fail machines_booksim_delta_nodes "$f differs from delta.ini from [nx] on"
+fi
