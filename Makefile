@@ -170,8 +170,22 @@ test-cli: all $(HELPERS)
 # ---------------------------------------------------------------- benchmarks
 bench: bench-render bench-engine bench-sim
 
+# bench-render also times render/ against Mesa's llvmpipe (one thread,
+# through OSMesa: Debian's libosmesa6-dev) on the same triangles, side by
+# side (tests/bench/osmesa_render.c); without OSMesa that part is skipped
+# with a note. Nothing else builds or needs it.
+OSMESA_NOTE := bench-render: OSMesa not found (pkg-config osmesa), so the side-by-side \
+               timing against Mesa llvmpipe is skipped; on Debian: apt-get install libosmesa6-dev
 bench-render: all $(BUILD)/bench_render
 	$(BUILD)/bench_render
+	@if pkg-config --exists osmesa; then \
+	  $(MAKE) --no-print-directory $(BUILD)/osmesa_render && $(BUILD)/osmesa_render; \
+	else echo "$(OSMESA_NOTE)"; fi
+
+$(BUILD)/tests/bench/osmesa_render.o: CFLAGS += $(shell pkg-config --cflags osmesa 2>/dev/null)
+$(BUILD)/osmesa_render: $(BUILD)/tests/bench/osmesa_render.o $(LIB_A)
+	$(if $(Q),@echo "  LINK    $@")
+	$(Q)$(CC) -o $@ $< $(LIB_A) $(LDLIBS) $(shell pkg-config --libs osmesa)
 
 bench-engine: $(BUILD)/bench_engine
 	$(BUILD)/bench_engine
