@@ -1007,12 +1007,19 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n, const rast_targ
             cnt->tris_culled++;
             continue;
         }
-        float col[3][3];
-        light_tri(c, st, two && !front ? -1.0f : 1.0f, px, py, pz, col);
+        /* The triangle is lit from here on (the counts say so); the host
+         * computes the colours only where they can reach a pixel: before
+         * clipping, or once the sample box holds a pixel centre. A
+         * triangle rejected in between would have been lit for nothing,
+         * and its colours can change no pixel (docs/render.md, "Host
+         * speed"). */
         cnt->verts_lit += 3;
         cnt->light_apps += 3 * (uint64_t)c->nlights;
         if (c->mats[st->material].spec) cnt->light_spec_apps += 3 * (uint64_t)c->nlights;
+        const float sign = two && !front ? -1.0f : 1.0f;
+        float col[3][3];
         if (fate == FATE_CLIP) {
+            light_tri(c, st, sign, px, py, pz, col);
             cnt->tris_clipped++;
             if (draw_clipped(c, X, Y, W, (const float(*)[3])col, oor, (uint32_t)idx, t, &tr, cnt))
                 return -1;
@@ -1030,6 +1037,7 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n, const rast_targ
             cnt->tris_rejected++;
             continue;
         }
+        light_tri(c, st, sign, px, py, pz, col);
         v[0].z = depth_of(c, inv[0]);
         v[1].z = depth_of(c, inv[swapped ? 2 : 1]);
         v[2].z = depth_of(c, inv[swapped ? 1 : 2]);
