@@ -666,13 +666,90 @@ static inline void edge_setup(const svert *va, const svert *vb, edge *e) {
     e->top = e->b > 0;
 }
 
+/* What an unclipped triangle still needs before its first span: its
+ * colours (lit from side `sign`) and its vertices' depth from 1 / w, in
+ * the order of the oriented vertices (swapped: 1 and 2 exchanged). The
+ * host computes them only for a triangle that produces a span; the counts
+ * are those of the modelled order all the same (docs/render.md, "Order of
+ * the stages"). */
+typedef struct finish_job {
+    const rast_ctx *c;
+    const scene_tri *st;
+    float sign;
+    v4f px, py, pz;
+    double inv[3];
+    bool swapped;
+} finish_job;
+
+static inline void light_tri(const rast_ctx *c, const scene_tri *t, float sign, v4f px, v4f py,
+                             v4f pz, float out[3][3]);
+static inline uint32_t depth_of(const rast_ctx *c, double inv);
+
+/* Colours and depths of the oriented vertices v from job j. */
+static void finish_vertices(const finish_job *j, svert v[3]) {
+    float col[3][3];
+    light_tri(j->c, j->st, j->sign, j->px, j->py, j->pz, col);
+    const int o1 = j->swapped ? 2 : 1, o2 = j->swapped ? 1 : 2;
+    v[0].z = depth_of(j->c, j->inv[0]);
+    v[1].z = depth_of(j->c, j->inv[o1]);
+    v[2].z = depth_of(j->c, j->inv[o2]);
+    memcpy(v[0].c, col[0], sizeof v[0].c);
+    memcpy(v[1].c, col[o1], sizeof v[1].c);
+    memcpy(v[2].c, col[o2], sizeof v[2].c);
+}
+
+/* Boxes at most this many pixels wide find a row's span by testing its
+ * pixel centres; wider ones divide (the same span either way). */
+#define NARROW 8
+
+/* The span [*xl, *xr) of row centre py (fixed point) inside the three
+ * edges and the columns [bx0, bx1); false when it is empty. Each edge
+ * bounds the row on one side: a PX + c >= 0 for a left edge (a > 0),
+ * a PX + c > 0 for a right one (a < 0), a flat edge takes or leaves the
+ * whole row. A narrow box tests the centres from its ends inwards (a
+ * 64-bit division costs tens of cycles; the teapot's boxes are one to
+ * three pixels wide); the bound is the same as the division's, the first
+ * centre inside, or the box's end. */
+static inline bool row_span(const edge e[3], int64_t py, int64_t bx0, int64_t bx1, int64_t *xl,
+                            int64_t *xr) {
+    int64_t lo = bx0, hi = bx1;
+    const bool narrow = bx1 - bx0 <= NARROW;
+    for (int k = 0; k < 3; k++) {
+        const int64_t a = e[k].a, c = e[k].b * py + e[k].c; /* E = a PX + c */
+        if (e[k].kind > 0) {
+            if (narrow) {
+                while (lo < hi && a * (lo * SUB + HALF) + c < 0) lo++;
+            } else {
+                int64_t b = ceil_div(-(a * HALF + c), a * SUB);
+                if (b > lo) lo = b;
+            }
+        } else if (e[k].kind < 0) {
+            if (narrow) {
+                while (hi > lo && a * ((hi - 1) * SUB + HALF) + c <= 0) hi--;
+            } else {
+                int64_t b = ceil_div(c + a * HALF, -a * SUB);
+                if (b < hi) hi = b;
+            }
+        } else if (!(c > 0 || (c == 0 && e[k].top))) {
+            return false;
+        }
+    }
+    *xl = lo;
+    *xr = hi;
+    return lo < hi;
+}
+
 /* Set up and scan-convert an oriented triangle (area2 > 0) whose sample
- * box in the target is [bx0, bx1) x [by0, by1). Returns the number of
- * spans produced, or -1 when a buffer could not grow. */
-static int64_t raster(const svert v[3], int64_t area2, uint32_t tri, const rast_target *t,
-                      const trect *tr, int bx0, int bx1, int by0, int by1, rast_counts *cnt) {
+ * box in the target is [bx0, bx1) x [by0, by1). With a job, the vertices'
+ * colours and depths are computed by it at the first span (a triangle
+ * with no span needs neither), else they are set in v. Returns the number
+ * of spans produced, or -1 when a buffer could not grow. */
+static int64_t raster(const svert vin[3], int64_t area2, uint32_t tri, const rast_target *t,
+                      const trect *tr, int bx0, int bx1, int by0, int by1, rast_counts *cnt,
+                      const finish_job *job) {
+    svert v[3] = {vin[0], vin[1], vin[2]};
     interp ip;
-    setup_interp(v, area2, &ip);
+    bool ready = false; /* ip set up */
     edge e[3];
     edge_setup(&v[0], &v[1], &e[0]);
     edge_setup(&v[1], &v[2], &e[1]);
@@ -682,21 +759,13 @@ static int64_t raster(const svert v[3], int64_t area2, uint32_t tri, const rast_
     int64_t spans = 0;
     for (int y = by0; y < by1; y += tr->ystep) {
         int64_t py = (int64_t)y * SUB + HALF;
-        int64_t xl = bx0, xr = bx1;
-        bool empty = false;
-        for (int k = 0; k < 3; k++) {
-            int64_t c = e[k].b * py + e[k].c; /* E = a PX + c */
-            if (e[k].kind > 0) {              /* a PX + c >= 0 */
-                int64_t lo = ceil_div(-(e[k].a * HALF + c), e[k].a * SUB);
-                if (lo > xl) xl = lo;
-            } else if (e[k].kind < 0) { /* a PX + c > 0, a < 0 */
-                int64_t hi = ceil_div(c + e[k].a * HALF, -e[k].a * SUB);
-                if (hi < xr) xr = hi;
-            } else if (!(c > 0 || (c == 0 && e[k].top))) {
-                empty = true;
-            }
+        int64_t xl, xr;
+        if (!row_span(e, py, bx0, bx1, &xl, &xr)) continue;
+        if (!ready) {
+            if (job) finish_vertices(job, v);
+            setup_interp(v, area2, &ip);
+            ready = true;
         }
-        if (empty || xl >= xr) continue;
         int64_t row[4];
         int64_t dy = y - ip.pyr;
         for (int j = 0; j < 4; j++) row[j] = ip.ref[j] + dy * ip.gy[j];
@@ -824,7 +893,7 @@ static int draw_projected(svert v[3], uint32_t tri, const rast_target *t, const 
     int bx0, bx1, by0, by1;
     if (!sample_box(v, tr, &bx0, &bx1, &by0, &by1)) return 0;
     cnt->tris_setup++;
-    int64_t sp = raster(v, a2, tri, t, tr, bx0, bx1, by0, by1, cnt);
+    int64_t sp = raster(v, a2, tri, t, tr, bx0, bx1, by0, by1, cnt, NULL);
     if (sp < 0) return -1;
     cnt->spans += (uint64_t)sp;
     cnt->tris_rasterized += sp > 0;
@@ -1009,16 +1078,15 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n, const rast_targ
         }
         /* The triangle is lit from here on (the counts say so); the host
          * computes the colours only where they can reach a pixel: before
-         * clipping, or once the sample box holds a pixel centre. A
-         * triangle rejected in between would have been lit for nothing,
-         * and its colours can change no pixel (docs/render.md, "Host
-         * speed"). */
+         * clipping, or at the first span (raster). A triangle with no
+         * span would have been lit for nothing, and its colours can change
+         * no pixel (docs/render.md, "Order of the stages"). */
         cnt->verts_lit += 3;
         cnt->light_apps += 3 * (uint64_t)c->nlights;
         if (c->mats[st->material].spec) cnt->light_spec_apps += 3 * (uint64_t)c->nlights;
         const float sign = two && !front ? -1.0f : 1.0f;
-        float col[3][3];
         if (fate == FATE_CLIP) {
+            float col[3][3];
             light_tri(c, st, sign, px, py, pz, col);
             cnt->tris_clipped++;
             if (draw_clipped(c, X, Y, W, (const float(*)[3])col, oor, (uint32_t)idx, t, &tr, cnt))
@@ -1037,16 +1105,9 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n, const rast_targ
             cnt->tris_rejected++;
             continue;
         }
-        light_tri(c, st, sign, px, py, pz, col);
-        v[0].z = depth_of(c, inv[0]);
-        v[1].z = depth_of(c, inv[swapped ? 2 : 1]);
-        v[2].z = depth_of(c, inv[swapped ? 1 : 2]);
-        /* the colours follow their vertices through the orientation swap */
-        memcpy(v[0].c, col[0], sizeof v[0].c);
-        memcpy(v[1].c, col[swapped ? 2 : 1], sizeof v[1].c);
-        memcpy(v[2].c, col[swapped ? 1 : 2], sizeof v[2].c);
         cnt->tris_setup++;
-        int64_t sp = raster(v, a2, (uint32_t)idx, t, &tr, bx0, bx1, by0, by1, cnt);
+        const finish_job job = {c, st, sign, px, py, pz, {inv[0], inv[1], inv[2]}, swapped};
+        int64_t sp = raster(v, a2, (uint32_t)idx, t, &tr, bx0, bx1, by0, by1, cnt, &job);
         if (sp < 0) return -1;
         cnt->spans += (uint64_t)sp;
         cnt->tris_rasterized += sp > 0;
