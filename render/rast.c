@@ -495,12 +495,13 @@ static inline void project(const rast_ctx *c, double x, double y, double w, sver
     o->z = depth_of(c, inv);
 }
 
-/* Fixed-point positions and 1 / w of the three vertices of a triangle
- * that needs no clipping (w >= near, inside the guard band, so every
- * coordinate fits an int32 with room to spare): project_xy lane-wise,
- * the same double operations, so a vertex gets the same position here
- * and as the unclipped vertex of a clipped triangle. */
-static inline void project3(const rast_ctx *c, v4f x, v4f y, v4f w, svert v[3], double inv[3]) {
+/* Fixed-point positions and 1 / w of vertices that need no clipping
+ * (w >= near, inside the guard band, so every coordinate fits an int32
+ * with room to spare), one a lane: project_xy lane-wise, the same double
+ * operations, so a vertex gets the same position here and as the
+ * unclipped vertex of a clipped triangle. A lane whose vertex does need
+ * clipping gets meaningless values, never used. */
+static inline void project4(const rast_ctx *c, v4f x, v4f y, v4f w, v4i *ox, v4i *oy, v4d *oiw) {
     const v4d one = {1.0, 1.0, 1.0, 1.0}, half = {0.5, 0.5, 0.5, 0.5};
     const v4d xs = {c->xs, c->xs, c->xs, c->xs}, ys = {c->ys, c->ys, c->ys, c->ys};
     const v4d iw = one / __builtin_convertvector(w, v4d);
@@ -512,26 +513,15 @@ static inline void project3(const rast_ctx *c, v4f x, v4f y, v4f w, svert v[3], 
     v4i ix = __builtin_convertvector(tx, v4i), iy = __builtin_convertvector(ty, v4i);
     const v4d fx = tx - __builtin_convertvector(ix, v4d);
     const v4d fy = ty - __builtin_convertvector(iy, v4d);
-    ix += (v4i) __builtin_convertvector(fx, v4f) >> 31;
-    iy += (v4i) __builtin_convertvector(fy, v4f) >> 31;
-    for (int k = 0; k < 3; k++) {
-        v[k].x = ix[k];
-        v[k].y = iy[k];
-        inv[k] = iw[k];
-    }
+    *ox = ix + ((v4i) __builtin_convertvector(fx, v4f) >> 31);
+    *oy = iy + ((v4i) __builtin_convertvector(fy, v4f) >> 31);
+    *oiw = iw;
 }
 
-/* Sample-centre bounding box of an oriented triangle, cut to the target;
- * false when it holds no pixel centre. */
-static inline bool sample_box(const svert v[3], const trect *r, int *bx0, int *bx1, int *by0,
-                              int *by1) {
-    int32_t xmin = v[0].x, xmax = v[0].x, ymin = v[0].y, ymax = v[0].y;
-    for (int k = 1; k < 3; k++) {
-        if (v[k].x < xmin) xmin = v[k].x;
-        if (v[k].x > xmax) xmax = v[k].x;
-        if (v[k].y < ymin) ymin = v[k].y;
-        if (v[k].y > ymax) ymax = v[k].y;
-    }
+/* The pixel centres [*bx0, *bx1) x [*by0, *by1) of the target inside the
+ * fixed-point box [xmin, xmax] x [ymin, ymax]; false when there is none. */
+static inline bool box_of(int32_t xmin, int32_t xmax, int32_t ymin, int32_t ymax, const trect *r,
+                          int *bx0, int *bx1, int *by0, int *by1) {
     /* pixel p's centre is p * SUB + HALF */
     int x0 = (int)ceil_div(xmin - HALF, SUB), x1 = (int)floor_div(xmax - HALF, SUB) + 1;
     int y0 = (int)ceil_div(ymin - HALF, SUB), y1 = (int)floor_div(ymax - HALF, SUB) + 1;
@@ -548,6 +538,25 @@ static inline bool sample_box(const svert v[3], const trect *r, int *bx0, int *b
     *by0 = y0;
     *by1 = y1;
     return x0 < x1 && y0 < y1;
+}
+
+/* The least and the greatest of three. */
+static inline int32_t min3(int32_t a, int32_t b, int32_t c) {
+    int32_t m = a < b ? a : b;
+    return m < c ? m : c;
+}
+static inline int32_t max3(int32_t a, int32_t b, int32_t c) {
+    int32_t m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
+/* Sample-centre bounding box of a triangle, cut to the target; false
+ * when it holds no pixel centre. */
+static inline bool sample_box(const svert v[3], const trect *r, int *bx0, int *bx1, int *by0,
+                              int *by1) {
+    return box_of(min3(v[0].x, v[1].x, v[2].x), max3(v[0].x, v[1].x, v[2].x),
+                  min3(v[0].y, v[1].y, v[2].y), max3(v[0].y, v[1].y, v[2].y), r, bx0, bx1, by0,
+                  by1);
 }
 
 /* Interpolation state of one triangle: values at the reference pixel
@@ -855,20 +864,15 @@ static int clip_poly(const rast_ctx *c, int codes, cvert *poly, int n) {
     return n;
 }
 
-/* Outcodes of a triangle's three clip-space vertices (one a lane, as
- * transformed), combined: *oand has the planes all three are outside of,
- * *oor those any one is outside of. The float comparisons are those of a
- * scalar test of each vertex (-(g w) == (-g) w exactly). */
-static inline void outcodes(const rast_ctx *c, v4f x, v4f y, v4f w, int *oand, int *oor) {
+/* Outcodes of clip-space vertices, one a lane. The float comparisons are
+ * those of a scalar test of each vertex (-(g w) == (-g) w exactly). */
+static inline v4i outcode4(const rast_ctx *c, v4f x, v4f y, v4f w) {
     const v4f nw = -w, gx = v4_splat(c->gbx) * w, gy = v4_splat(c->gby) * w;
     const v4f ngx = -gx, ngy = -gy;
-    const v4i oc =
-        (v4_bits(x < nw, OC_LEFT) | v4_bits(x > w, OC_RIGHT) | v4_bits(y < nw, OC_BOTTOM) |
-         v4_bits(y > w, OC_TOP) | v4_bits(w < v4_splat(c->nearf), OC_NEAR) |
-         v4_bits(w > v4_splat(c->farf), OC_FAR) | v4_bits(x < ngx, OC_GLEFT) |
-         v4_bits(x > gx, OC_GRIGHT) | v4_bits(y < ngy, OC_GBOTTOM) | v4_bits(y > gy, OC_GTOP));
-    *oand = oc[0] & oc[1] & oc[2];
-    *oor = oc[0] | oc[1] | oc[2];
+    return v4_bits(x < nw, OC_LEFT) | v4_bits(x > w, OC_RIGHT) | v4_bits(y < nw, OC_BOTTOM) |
+           v4_bits(y > w, OC_TOP) | v4_bits(w < v4_splat(c->nearf), OC_NEAR) |
+           v4_bits(w > v4_splat(c->farf), OC_FAR) | v4_bits(x < ngx, OC_GLEFT) |
+           v4_bits(x > gx, OC_GRIGHT) | v4_bits(y < ngy, OC_GBOTTOM) | v4_bits(y > gy, OC_GTOP);
 }
 
 /* Twice the signed area of a projected triangle (> 0: clockwise on the
@@ -1007,10 +1011,162 @@ void rast_prefetch(const rast_ctx *c, size_t tri) {
     __builtin_prefetch(&c->tflags[tri]);
 }
 
-/* What happens to a transformed triangle after lighting. */
-enum { FATE_REJECT, FATE_CULL, FATE_CLIP, FATE_DRAW };
+/* Orient, set up and scan an unclipped triangle that is lit and whose
+ * sample box [bx0, bx1) x [by0, by1) holds pixel centres: fixed-point
+ * vertices x, y, 1 / w in inv, twice its signed area a2 (not zero), lit
+ * from side sign. Returns 0, or -1 when a pixel buffer could not grow. */
+static int draw_setup(const rast_ctx *c, size_t idx, const int32_t x[3], const int32_t y[3],
+                      const double inv[3], int64_t a2, float sign, int bx0, int bx1, int by0,
+                      int by1, const rast_target *t, const trect *tr, rast_counts *cnt) {
+    /* orient: area2 > 0 for the edge functions (vertices 1 and 2
+     * exchanged when it is negative; colours and depths follow) */
+    const bool swapped = a2 < 0;
+    const int o1 = swapped ? 2 : 1, o2 = swapped ? 1 : 2;
+    const svert v[3] = {{x[0], y[0], 0, {0}}, {x[o1], y[o1], 0, {0}}, {x[o2], y[o2], 0, {0}}};
+    cnt->tris_setup++;
+    const scene_tri *st = &c->s->tris[idx];
+    finish_job job = {c, st, sign, {0}, {0}, {0}, {inv[0], inv[1], inv[2]}, swapped};
+    load_pos(st, &job.px, &job.py, &job.pz);
+    int64_t sp = raster(v, swapped ? -a2 : a2, (uint32_t)idx, t, tr, bx0, bx1, by0, by1, cnt, &job);
+    if (sp < 0) return -1;
+    cnt->spans += (uint64_t)sp;
+    cnt->tris_rasterized += sp > 0;
+    return 0;
+}
 
-/* Render a list of triangles into a target (see rast.h). */
+/* The rest of the pipeline for an unclipped triangle, once projected:
+ * facing and back-face cull from twice its fixed-point area, the lighting
+ * counts, the sample box, the set-up and scan. */
+static int draw_projected_tri(const rast_ctx *c, size_t idx, uint8_t fl, const int32_t x[3],
+                              const int32_t y[3], const double inv[3], const rast_target *t,
+                              const trect *tr, rast_counts *cnt) {
+    const int64_t a2 = ((int64_t)x[1] - x[0]) * ((int64_t)y[2] - y[0]) -
+                       ((int64_t)x[2] - x[0]) * ((int64_t)y[1] - y[0]);
+    const bool two = (fl & TF_TWO_SIDED) != 0;
+    const bool front = (a2 < 0) != ((fl & TF_FLIP) != 0);
+    if (a2 == 0) {
+        cnt->tris_rejected++;
+        return 0;
+    }
+    if (!front && !two) {
+        cnt->tris_culled++;
+        return 0;
+    }
+    /* The triangle is lit from here on (the counts say so); the host
+     * computes the colours only where they can reach a pixel: at the
+     * first span (raster). A triangle with no span would have been lit
+     * for nothing, and its colours can change no pixel (docs/render.md,
+     * "Order of the stages"). */
+    const uint64_t la = 3 * (uint64_t)c->nlights;
+    cnt->verts_lit += 3;
+    cnt->light_apps += la;
+    if (c->mats[c->s->tris[idx].material].spec) cnt->light_spec_apps += la;
+    int bx0, bx1, by0, by1;
+    if (!box_of(min3(x[0], x[1], x[2]), max3(x[0], x[1], x[2]), min3(y[0], y[1], y[2]),
+                max3(y[0], y[1], y[2]), tr, &bx0, &bx1, &by0, &by1)) {
+        cnt->tris_rejected++;
+        return 0;
+    }
+    return draw_setup(c, idx, x, y, inv, a2, two && !front ? -1.0f : 1.0f, bx0, bx1, by0, by1, t,
+                      tr, cnt);
+}
+
+/* One triangle through the whole pipeline (docs/render.md, "Order of the
+ * stages"). Returns 0, or -1 when a pixel buffer could not grow. */
+static int draw_one(const rast_ctx *c, size_t idx, const rast_target *t, const trect *tr,
+                    rast_counts *cnt) {
+    cnt->tris_in++;
+    const uint8_t fl = c->tflags[idx];
+    if (fl & TF_DEGENERATE) {
+        cnt->tris_rejected++;
+        return 0;
+    }
+    const scene_tri *st = &c->s->tris[idx];
+    v4f px, py, pz, X, Y, W;
+    load_pos(st, &px, &py, &pz);
+    to_clip(c, px, py, pz, &X, &Y, &W);
+    const v4i oc = outcode4(c, X, Y, W);
+    const int oand = oc[0] & oc[1] & oc[2], oor = oc[0] | oc[1] | oc[2];
+    cnt->verts_transformed += 3;
+    if (oand & OC_FRUSTUM) {
+        cnt->tris_rejected++;
+        return 0;
+    }
+    if (!(oor & OC_CLIP)) {
+        v4i ix, iy;
+        v4d iw;
+        project4(c, X, Y, W, &ix, &iy, &iw);
+        const int32_t x[3] = {ix[0], ix[1], ix[2]}, y[3] = {iy[0], iy[1], iy[2]};
+        const double inv[3] = {iw[0], iw[1], iw[2]};
+        return draw_projected_tri(c, idx, fl, x, y, inv, t, tr, cnt);
+    }
+    /* to be clipped: facing from the homogeneous determinant (det > 0:
+     * counter-clockwise in NDC, the winding's front is seen), lit before
+     * the clipper */
+    const double det = clip_det(X, Y, W);
+    const bool two = (fl & TF_TWO_SIDED) != 0;
+    const bool front = (det > 0.0) != ((fl & TF_FLIP) != 0);
+    if (det == 0.0) {
+        cnt->tris_rejected++;
+        return 0;
+    }
+    if (!front && !two) {
+        cnt->tris_culled++;
+        return 0;
+    }
+    const uint64_t la = 3 * (uint64_t)c->nlights;
+    cnt->verts_lit += 3;
+    cnt->light_apps += la;
+    if (c->mats[st->material].spec) cnt->light_spec_apps += la;
+    float col[3][3];
+    light_tri(c, st, two && !front ? -1.0f : 1.0f, px, py, pz, col);
+    cnt->tris_clipped++;
+    return draw_clipped(c, X, Y, W, (const float(*)[3])col, oor, (uint32_t)idx, t, tr, cnt);
+}
+
+/* Four triangles (valid indices id) through the pipeline, in order, with
+ * the fetch, transform, outcodes and projection done for all four at once,
+ * one triangle a lane: three passes of four-lane arithmetic (one per
+ * vertex) where one triangle at a time takes four passes with a lane to
+ * spare. Each lane computes exactly what draw_one computes, so every
+ * triangle gets the same bits; a degenerate one, one outside a frustum
+ * plane or one to be clipped is left to draw_one. Returns 0, or -1 when a
+ * pixel buffer could not grow. */
+static int draw_quad(const rast_ctx *c, const size_t id[4], const rast_target *t, const trect *tr,
+                     rast_counts *cnt) {
+    const scene_tri *st[4];
+    for (int j = 0; j < 4; j++) st[j] = &c->s->tris[id[j]];
+    v4i ix[3], iy[3], oand = {-1, -1, -1, -1}, oor = {0, 0, 0, 0};
+    v4d iw[3];
+    for (int k = 0; k < 3; k++) {
+        const v4f px = {st[0]->p[k][0], st[1]->p[k][0], st[2]->p[k][0], st[3]->p[k][0]};
+        const v4f py = {st[0]->p[k][1], st[1]->p[k][1], st[2]->p[k][1], st[3]->p[k][1]};
+        const v4f pz = {st[0]->p[k][2], st[1]->p[k][2], st[2]->p[k][2], st[3]->p[k][2]};
+        v4f X, Y, W;
+        to_clip(c, px, py, pz, &X, &Y, &W);
+        const v4i oc = outcode4(c, X, Y, W);
+        oand &= oc;
+        oor |= oc;
+        project4(c, X, Y, W, &ix[k], &iy[k], &iw[k]);
+    }
+    for (int j = 0; j < 4; j++) {
+        const uint8_t fl = c->tflags[id[j]];
+        if ((fl & TF_DEGENERATE) || (oand[j] & OC_FRUSTUM) || (oor[j] & OC_CLIP)) {
+            if (draw_one(c, id[j], t, tr, cnt)) return -1;
+            continue;
+        }
+        cnt->tris_in++;
+        cnt->verts_transformed += 3;
+        const int32_t x[3] = {ix[0][j], ix[1][j], ix[2][j]}, y[3] = {iy[0][j], iy[1][j], iy[2][j]};
+        const double inv[3] = {iw[0][j], iw[1][j], iw[2][j]};
+        if (draw_projected_tri(c, id[j], fl, x, y, inv, t, tr, cnt)) return -1;
+    }
+    return 0;
+}
+
+/* Render a list of triangles into a target (see rast.h): four at a time
+ * while four valid indices follow, then one at a time (an invalid index
+ * ends the call there, with the triangles before it drawn). */
 int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n, const rast_target *t,
               rast_counts *cnt) {
     trect tr;
@@ -1022,95 +1178,22 @@ int rast_draw(const rast_ctx *c, const uint32_t *tris, size_t n, const rast_targ
         if (!f || f->width != c->width || f->height != c->height) return -1;
         tr = (trect){f->x0, f->x1, f->y0, f->y1, f->ystep};
     }
-    const scene *s = c->s;
-    for (size_t i = 0; i < n; i++) {
+    const size_t ntris = c->s->ntris;
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        size_t id[4];
+        bool ok = true;
+        for (int j = 0; j < 4; j++) {
+            id[j] = tris ? tris[i + j] : i + j;
+            ok &= id[j] < ntris;
+        }
+        if (!ok) break;
+        if (draw_quad(c, id, t, &tr, cnt)) return -1;
+    }
+    for (; i < n; i++) {
         size_t idx = tris ? tris[i] : i;
-        if (idx >= s->ntris) return -1;
-        cnt->tris_in++;
-        uint8_t fl = c->tflags[idx];
-        if (fl & TF_DEGENERATE) {
-            cnt->tris_rejected++;
-            continue;
-        }
-        const scene_tri *st = &s->tris[idx];
-        v4f px, py, pz, X, Y, W;
-        load_pos(st, &px, &py, &pz);
-        to_clip(c, px, py, pz, &X, &Y, &W);
-        int oand, oor;
-        outcodes(c, X, Y, W, &oand, &oor);
-        cnt->verts_transformed += 3;
-        /* Facing, from the transformed positions: the homogeneous
-         * determinant for a triangle to be clipped, the fixed-point area
-         * for the others. Unknown (rejected before it is decided): the
-         * side the normals point to. */
-        bool two = (fl & TF_TWO_SIDED) != 0, front = true;
-        int fate;
-        svert v[3] = {{0}}; /* set by project3 on the paths that use it */
-        double inv[3];
-        int64_t a2 = 0;
-        if (oand & OC_FRUSTUM) {
-            fate = FATE_REJECT;
-        } else if (oor & OC_CLIP) {
-            double det = clip_det(X, Y, W);
-            /* det > 0: counter-clockwise in NDC, the winding's front is seen */
-            front = (det > 0.0) != ((fl & TF_FLIP) != 0);
-            fate = det == 0.0 ? FATE_REJECT : front || two ? FATE_CLIP : FATE_CULL;
-            if (det == 0.0) front = true;
-        } else {
-            project3(c, X, Y, W, v, inv);
-            a2 = area2_of(&v[0], &v[1], &v[2]);
-            front = (a2 < 0) != ((fl & TF_FLIP) != 0);
-            fate = a2 == 0 ? FATE_REJECT : front || two ? FATE_DRAW : FATE_CULL;
-            if (a2 == 0) front = true;
-        }
-        /* Lighting comes after the frustum, area and facing tests: a
-         * triangle that can draw nothing costs its fetch and transform
-         * only (docs/render.md, "Order of the stages"). Two-sided: lit from
-         * the side facing the eye; one-sided: from the front, the only
-         * side ever drawn. */
-        if (fate == FATE_REJECT) {
-            cnt->tris_rejected++;
-            continue;
-        }
-        if (fate == FATE_CULL) {
-            cnt->tris_culled++;
-            continue;
-        }
-        /* The triangle is lit from here on (the counts say so); the host
-         * computes the colours only where they can reach a pixel: before
-         * clipping, or at the first span (raster). A triangle with no
-         * span would have been lit for nothing, and its colours can change
-         * no pixel (docs/render.md, "Order of the stages"). */
-        cnt->verts_lit += 3;
-        cnt->light_apps += 3 * (uint64_t)c->nlights;
-        if (c->mats[st->material].spec) cnt->light_spec_apps += 3 * (uint64_t)c->nlights;
-        const float sign = two && !front ? -1.0f : 1.0f;
-        if (fate == FATE_CLIP) {
-            float col[3][3];
-            light_tri(c, st, sign, px, py, pz, col);
-            cnt->tris_clipped++;
-            if (draw_clipped(c, X, Y, W, (const float(*)[3])col, oor, (uint32_t)idx, t, &tr, cnt))
-                return -1;
-            continue;
-        }
-        bool swapped = a2 < 0;
-        if (swapped) { /* orient: area2 > 0 for the edge functions */
-            svert sw = v[1];
-            v[1] = v[2];
-            v[2] = sw;
-            a2 = -a2;
-        }
-        int bx0, bx1, by0, by1;
-        if (!sample_box(v, &tr, &bx0, &bx1, &by0, &by1)) {
-            cnt->tris_rejected++;
-            continue;
-        }
-        cnt->tris_setup++;
-        const finish_job job = {c, st, sign, px, py, pz, {inv[0], inv[1], inv[2]}, swapped};
-        int64_t sp = raster(v, a2, (uint32_t)idx, t, &tr, bx0, bx1, by0, by1, cnt, &job);
-        if (sp < 0) return -1;
-        cnt->spans += (uint64_t)sp;
-        cnt->tris_rasterized += sp > 0;
+        if (idx >= ntris) return -1;
+        if (draw_one(c, idx, t, &tr, cnt)) return -1;
     }
     return 0;
 }
