@@ -750,13 +750,15 @@ static inline bool row_span(const edge e[3], int64_t py, int64_t bx0, int64_t bx
 
 /* Set up and scan-convert an oriented triangle (area2 > 0) whose sample
  * box in the target is [bx0, bx1) x [by0, by1). With a job, the vertices'
- * colours and depths are computed by it at the first span (a triangle
- * with no span needs neither), else they are set in v. Returns the number
- * of spans produced, or -1 when a buffer could not grow. */
-static int64_t raster(const svert vin[3], int64_t area2, uint32_t tri, const rast_target *t,
+ * colours and depths are computed by it at the first span and written
+ * into v (a triangle with no span needs neither), else they are set in v
+ * already; v is the caller's, used in place (a copy here cost the teapot
+ * 5%: its records were just written field by field, and a wider load of
+ * them waits for the stores). Returns the number of spans produced, or -1
+ * when a buffer could not grow. */
+static int64_t raster(svert v[3], int64_t area2, uint32_t tri, const rast_target *t,
                       const trect *tr, int bx0, int bx1, int by0, int by1, rast_counts *cnt,
                       const finish_job *job) {
-    svert v[3] = {vin[0], vin[1], vin[2]};
     interp ip;
     bool ready = false; /* ip set up */
     edge e[3];
@@ -1022,7 +1024,7 @@ static int draw_setup(const rast_ctx *c, size_t idx, const int32_t x[3], const i
      * exchanged when it is negative; colours and depths follow) */
     const bool swapped = a2 < 0;
     const int o1 = swapped ? 2 : 1, o2 = swapped ? 1 : 2;
-    const svert v[3] = {{x[0], y[0], 0, {0}}, {x[o1], y[o1], 0, {0}}, {x[o2], y[o2], 0, {0}}};
+    svert v[3] = {{x[0], y[0], 0, {0}}, {x[o1], y[o1], 0, {0}}, {x[o2], y[o2], 0, {0}}};
     cnt->tris_setup++;
     const scene_tri *st = &c->s->tris[idx];
     finish_job job = {c, st, sign, {0}, {0}, {0}, {inv[0], inv[1], inv[2]}, swapped};
