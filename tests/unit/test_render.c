@@ -1121,6 +1121,60 @@ Test(render, prefetch_changes_nothing) {
     scene_free(&s);
 }
 
+/* rast_draw takes four triangles at a time where four valid indices
+ * follow, and one at a time otherwise (degenerate, off the view, to be
+ * clipped, the tail of a list): random triangles (huge, clipped, behind
+ * the eye, slivers), two-sided and then one-sided, in a shuffled order,
+ * give the frame and every count of drawing each triangle alone; an
+ * invalid index ends a call at that triangle with those before it drawn. */
+Test(render, four_at_a_time_equals_one_at_a_time) {
+    for (int one_sided = 0; one_sided < 2; one_sided++) {
+        scene s;
+        random_scene(&s, 11, true);
+        for (size_t m = 0; m < s.nmats; m++) s.mats[m].two_sided = !one_sided;
+        rast_ctx *ctx = test_prepare(&s, 0, 0);
+        uint32_t *idx = malloc(s.ntris * sizeof *idx);
+        cr_assert(idx);
+        uint64_t st = 5;
+        for (uint32_t i = 0; i < s.ntris; i++) idx[i] = i;
+        for (size_t i = s.ntris - 1; i > 0; i--) { /* Fisher-Yates */
+            st = st * 6364136223846793005ull + 1442695040888963407ull;
+            size_t j = (size_t)((st >> 33) % (i + 1));
+            uint32_t k = idx[i];
+            idx[i] = idx[j];
+            idx[j] = k;
+        }
+        rast_frame a, b;
+        cr_assert_eq(rast_frame_init(&a, 50, 40), 0);
+        cr_assert_eq(rast_frame_init(&b, 50, 40), 0);
+        rast_target ta = {.frame = &a}, tb = {.frame = &b};
+        rast_counts ca = {0}, cb = {0};
+        cr_assert_eq(rast_draw(ctx, idx, s.ntris, &ta, &ca), 0);
+        for (size_t i = 0; i < s.ntris; i++) cr_assert_eq(rast_draw(ctx, &idx[i], 1, &tb, &cb), 0);
+        expect_same_frame(&a, &b);
+        cr_assert_eq(memcmp(&ca, &cb, sizeof ca), 0);
+        cr_assert(ca.tris_clipped > 100 && ca.tris_setup > 1000);
+        cr_assert(one_sided ? ca.tris_culled > 200 : ca.tris_culled == 0, "culled %llu",
+                  (unsigned long long)ca.tris_culled);
+        /* an invalid index in the second group of four */
+        uint32_t bad[8] = {idx[0], idx[1], idx[2], idx[3], idx[4], idx[5], (uint32_t)s.ntris,
+                           idx[6]};
+        rast_counts cc = {0}, cd = {0};
+        rast_frame_clear(&a, &cc);
+        rast_frame_clear(&b, &cd);
+        cr_assert_eq(rast_draw(ctx, bad, 8, &ta, &cc), -1);
+        cr_assert_eq(rast_draw(ctx, idx, 6, &tb, &cd), 0);
+        expect_same_frame(&a, &b);
+        cr_assert_eq(memcmp(&cc, &cd, sizeof cc), 0);
+        cr_assert_eq(cc.tris_in, 6);
+        free(idx);
+        rast_frame_free(&a);
+        rast_frame_free(&b);
+        rast_ctx_free(ctx);
+        scene_free(&s);
+    }
+}
+
 Test(render, bad_views_are_refused) {
     scene s;
     hand_scene(&s, 1, false);
