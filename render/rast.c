@@ -49,7 +49,9 @@ enum { TF_FLIP = 1, TF_DEGENERATE = 2, TF_TWO_SIDED = 4 };
 /* Four-lane vectors (GCC and clang vector extensions; see lighting). */
 typedef float v4f __attribute__((vector_size(16)));
 typedef int32_t v4i __attribute__((vector_size(16)));
+typedef uint32_t v4u __attribute__((vector_size(16)));
 typedef double v4d __attribute__((vector_size(32)));
+typedef int64_t v4l __attribute__((vector_size(32)));
 
 /* Lane-wise square root, correctly rounded (as IEEE 754 requires of both
  * sqrtps / fsqrt and sqrtf), hence equal to sqrtf in every lane. */
@@ -70,6 +72,17 @@ static inline v4f v4_splat(float x) { return (v4f){x, x, x, x}; }
 
 /* bits where mask m is set, 0 elsewhere. */
 static inline v4i v4_bits(v4i m, int32_t bits) { return m & (v4i){bits, bits, bits, bits}; }
+
+static inline v4i v4i_splat(int32_t x) { return (v4i){x, x, x, x}; }
+/* Lane-wise least and greatest (SSE2 has no pminsd). */
+static inline v4i v4i_min(v4i a, v4i b) {
+    const v4i m = a < b;
+    return (a & m) | (b & ~m);
+}
+static inline v4i v4i_max(v4i a, v4i b) {
+    const v4i m = a > b;
+    return (a & m) | (b & ~m);
+}
 
 typedef struct rast_mat {
     float kdc[3]; /* Kd x colour               */
@@ -1151,17 +1164,82 @@ static int draw_quad(const rast_ctx *c, const size_t id[4], const rast_target *t
         oor |= oc;
         project4(c, X, Y, W, &ix[k], &iy[k], &iw[k]);
     }
+    /* Classify the four at once. For a lane that needs no clipping every
+     * coordinate is below 2^22 in magnitude, so twice the area, computed
+     * in double from the integer positions, is exact (products below
+     * 2^46), and the sample box is box_of's with SUB's divisions as
+     * shifts (ceil(a / 256) = (a + 255) >> 8, floor(a / 256) = a >> 8).
+     * Lanes that need clipping hold meaningless values and are not
+     * classified here (unsigned arithmetic: no signed overflow on them). */
+    v4i flv, spec;
     for (int j = 0; j < 4; j++) {
-        const uint8_t fl = c->tflags[id[j]];
-        if ((fl & TF_DEGENERATE) || (oand[j] & OC_FRUSTUM) || (oor[j] & OC_CLIP)) {
+        flv[j] = c->tflags[id[j]];
+        spec[j] = c->mats[st[j]->material].spec ? -1 : 0;
+    }
+    const v4i zero4 = {0, 0, 0, 0};
+    const v4i simple = ((flv & TF_DEGENERATE) == zero4) & ((oand & OC_FRUSTUM) == zero4) &
+                       ((oor & OC_CLIP) == zero4);
+    const v4i dx1 = (v4i)((v4u)ix[1] - (v4u)ix[0]), dy1 = (v4i)((v4u)iy[1] - (v4u)iy[0]);
+    const v4i dx2 = (v4i)((v4u)ix[2] - (v4u)ix[0]), dy2 = (v4i)((v4u)iy[2] - (v4u)iy[0]);
+    const v4d a2d = __builtin_convertvector(dx1, v4d) * __builtin_convertvector(dy2, v4d) -
+                    __builtin_convertvector(dx2, v4d) * __builtin_convertvector(dy1, v4d);
+    const v4d dzero = {0.0, 0.0, 0.0, 0.0};
+    const v4i zero = __builtin_convertvector((v4l)(a2d == dzero), v4i);
+    const v4i neg = __builtin_convertvector((v4l)(a2d < dzero), v4i);
+    const v4i front = neg ^ ((flv & TF_FLIP) != zero4);
+    const v4i shown = front | ((flv & TF_TWO_SIDED) != zero4);
+    const v4i lit = simple & ~zero & shown, culled = simple & ~zero & ~shown;
+    const v4i xmin = v4i_min(v4i_min(ix[0], ix[1]), ix[2]),
+              xmax = v4i_max(v4i_max(ix[0], ix[1]), ix[2]);
+    const v4i ymin = v4i_min(v4i_min(iy[0], iy[1]), iy[2]),
+              ymax = v4i_max(v4i_max(iy[0], iy[1]), iy[2]);
+    const v4u up = (v4u){SUB - 1 - HALF, SUB - 1 - HALF, SUB - 1 - HALF, SUB - 1 - HALF};
+    const v4u dn = (v4u){HALF, HALF, HALF, HALF};
+    const v4i bx0 = v4i_max((v4i)((v4u)xmin + up) >> RAST_SUBPIXEL_BITS, v4i_splat(tr->x0));
+    const v4i bx1 = v4i_min(((v4i)((v4u)xmax - dn) >> RAST_SUBPIXEL_BITS) + 1, v4i_splat(tr->x1));
+    const v4i by0 = v4i_max((v4i)((v4u)ymin + up) >> RAST_SUBPIXEL_BITS, v4i_splat(tr->y0));
+    const v4i by1 = v4i_min(((v4i)((v4u)ymax - dn) >> RAST_SUBPIXEL_BITS) + 1, v4i_splat(tr->y1));
+    /* with interleaved rows (ystep > 1) the box's first row moves: the
+     * scalar box_of decides for every lit lane */
+    const v4i inbox = tr->ystep > 1 ? v4i_splat(-1) : (bx0 < bx1) & (by0 < by1);
+    const v4i draw = lit & inbox;
+    /* the counts of the four (sums: the order does not matter) */
+    const uint64_t la = 3 * (uint64_t)c->nlights;
+    int nsimple = 0, nlit = 0, nspec = 0, nculled = 0, nrej = 0;
+    for (int j = 0; j < 4; j++) {
+        nsimple -= simple[j];
+        nlit -= lit[j];
+        nspec -= lit[j] & spec[j];
+        nculled -= culled[j];
+        nrej -= (simple[j] & zero[j]) | (lit[j] & ~inbox[j]);
+    }
+    cnt->tris_in += (uint64_t)nsimple;
+    cnt->verts_transformed += 3 * (uint64_t)nsimple;
+    cnt->tris_culled += (uint64_t)nculled;
+    cnt->tris_rejected += (uint64_t)nrej;
+    cnt->verts_lit += 3 * (uint64_t)nlit;
+    cnt->light_apps += la * (uint64_t)nlit;
+    cnt->light_spec_apps += la * (uint64_t)nspec;
+    /* then, in order, the ones that draw and the ones left to draw_one */
+    for (int j = 0; j < 4; j++) {
+        if (!simple[j]) {
             if (draw_one(c, id[j], t, tr, cnt)) return -1;
             continue;
         }
-        cnt->tris_in++;
-        cnt->verts_transformed += 3;
+        if (!draw[j]) continue;
         const int32_t x[3] = {ix[0][j], ix[1][j], ix[2][j]}, y[3] = {iy[0][j], iy[1][j], iy[2][j]};
+        int b0, b1, c0, c1;
+        if (!box_of(xmin[j], xmax[j], ymin[j], ymax[j], tr, &b0, &b1, &c0, &c1)) {
+            cnt->tris_rejected++; /* interleaved rows only */
+            continue;
+        }
+        const int64_t a2 = ((int64_t)x[1] - x[0]) * ((int64_t)y[2] - y[0]) -
+                           ((int64_t)x[2] - x[0]) * ((int64_t)y[1] - y[0]);
         const double inv[3] = {iw[0][j], iw[1][j], iw[2][j]};
-        if (draw_projected_tri(c, id[j], fl, x, y, inv, t, tr, cnt)) return -1;
+        const bool two = (flv[j] & TF_TWO_SIDED) != 0;
+        if (draw_setup(c, id[j], x, y, inv, a2, two && !front[j] ? -1.0f : 1.0f, b0, b1, c0, c1, t,
+                       tr, cnt))
+            return -1;
     }
     return 0;
 }
