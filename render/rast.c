@@ -931,7 +931,7 @@ static inline double clip_det(v4f cx, v4f cy, v4f cw) {
 /* Clip a lit triangle that crosses the near or far plane or the guard
  * band against the planes in `codes`, fan the polygon and draw each piece.
  * Returns 0, or -1 when a pixel buffer could not grow. Never inlined: its
- * polygon arrays would otherwise spread rast_draw's frame from 0.4 to 1.5
+ * polygon arrays would otherwise spread draw_one's frame from 0.4 to 1.5
  * KB, and a simulated node that draws one triangle per turn finds every
  * line of that frame gone from the cache (cachegrind: a quarter of the
  * 512-node DPFSL run's data misses). */

@@ -10,8 +10,9 @@
  * Gouraud shading, a Z-buffer, back faces culled for one-sided materials
  * and both sides lit for two-sided ones. Frames alternate between the two
  * renderers; each time is the best wall time of FRAMES frames of clear +
- * draw (+ glFinish). One line per scene ending in "ratio R", R = Mesa's
- * time over render/'s.
+ * draw (+ glFinish), printed with the best CPU time of the process over
+ * the same frames (steadier on a busy machine). One line per scene
+ * ending in "ratio R", R = Mesa's wall time over render/'s.
  *
  * Differences that cannot be removed, all in Mesa's favour or neutral:
  * OpenGL's highlight is Blinn's (half vector), not Phong's reflected
@@ -34,10 +35,12 @@
 
 #define SIDE 512
 
-/* Host wall-clock time in seconds. */
-static double now(void) {
+/* Host time in seconds on clock id: the wall clock, or the CPU time of
+ * the whole process (llvmpipe rasterizes in a thread of its own, so the
+ * calling thread's CPU time would leave that out). */
+static double now(clockid_t id) {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
@@ -196,25 +199,30 @@ static int compare(const char *name, int size, bool two_sided, int frames, OSMes
     set_view(&s, rast_ctx_far(ctx));
     rast_target t = {.frame = &f};
     gl_frame(&s, g, ng); /* compiles llvmpipe's shaders: not timed */
-    double best_r = 1e30, best_m = 1e30;
+    double best_r = 1e30, best_m = 1e30, cpu_r = 1e30, cpu_m = 1e30;
+    const clockid_t wall = CLOCK_MONOTONIC, cpu = CLOCK_PROCESS_CPUTIME_ID;
     for (int i = 0; i < frames; i++) {
         rast_counts c = {0};
-        double t0 = now();
+        double t0 = now(wall), u0 = now(cpu);
         rast_frame_clear(&f, &c);
         if (rast_draw(ctx, NULL, s.ntris, &t, &c)) {
             fprintf(stderr, "osmesa_render: draw failed\n");
             return 1;
         }
-        double t1 = now();
+        double t1 = now(wall), u1 = now(cpu);
         gl_frame(&s, g, ng);
-        double t2 = now();
+        double t2 = now(wall), u2 = now(cpu);
         if (t1 - t0 < best_r) best_r = t1 - t0;
         if (t2 - t1 < best_m) best_m = t2 - t1;
+        if (u1 - u0 < cpu_r) cpu_r = u1 - u0;
+        if (u2 - u1 < cpu_m) cpu_m = u2 - u1;
     }
     printf("%-6s %7zu triangles %d lights%s: pixels drawn deltasim %ld, Mesa %ld; "
-           "deltasim %6.2f ms, Mesa llvmpipe %6.2f ms (best of %d), ratio %.2f\n",
+           "CPU deltasim %.2f ms, Mesa %.2f ms (ratio %.2f); "
+           "wall deltasim %.2f ms, Mesa llvmpipe %.2f ms (best of %d), ratio %.2f\n",
            name, s.ntris, (int)s.nlights, two_sided ? " two-sided" : "", rast_drawn_pixels(&f),
-           gl_drawn_pixels(gl), best_r * 1e3, best_m * 1e3, frames, best_m / best_r);
+           gl_drawn_pixels(gl), cpu_r * 1e3, cpu_m * 1e3, cpu_m / cpu_r, best_r * 1e3, best_m * 1e3,
+           frames, best_m / best_r);
     for (size_t l = 0; l < s.nlights; l++) glDisable(GL_LIGHT0 + (GLenum)l);
     glDeleteBuffers(1, &vbo);
     free(vtx);
