@@ -204,6 +204,13 @@ int cli_outputs_distinct(const cli_spec *spec, const char *const *opt, const cha
  * printing. */
 int cli_write(const char *path, void (*print)(FILE *f, void *arg), void *arg);
 
+/* --scheme auto: the scheme the performance model predicts fastest for
+ * cc's scene, size, shape and machine (experiments/model.h) into *scheme
+ * and cc->scheme, what the model said into *note (its `unknown` text is
+ * static). 0, or -1 after printing. */
+struct obs_model_note;
+int cli_auto_scheme(comp_config *cc, const char **scheme, struct obs_model_note *note);
+
 /* Host monotonic seconds and peak resident set (host measurements only). */
 double cli_host_seconds(void);
 double cli_peak_rss_mb(void);
@@ -219,5 +226,6 @@ int cmd_calibrate(int argc, char **argv);
 int cmd_table2(int argc, char **argv);
 int cmd_figures(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
+int cmd_model(int argc, char **argv);
 
 #endif

@@ -2,15 +2,17 @@
  * composition scheme (docs/compose.md), watched on request by the
  * observers (observers.h, docs/tutorial.md) without changing it. */
 #include <stdio.h>
+#include <string.h>
 
 #include "cli/cli.h"
 #include "experiments/experiments.h"
+#include "experiments/model.h"
 #include "observers/observers.h"
 #include "render/image_io.h"
 
 /* The short human summary. */
 static void print_text(const scene *s, const machine_config *mc, const char *scheme,
-                       const comp_result *r, double wall) {
+                       const comp_result *r, double wall, const obs_model_note *note) {
     printf("run %s: %zu triangles, %s on %d nodes (%dx%d) of %s\n", s->name, r->ntris, scheme,
            r->procs, r->rows, r->cols, mc->name);
     printf("  frame %.6f s simulated = %.0f triangles/s\n", exp_seconds(r->frame_ps),
@@ -23,6 +25,7 @@ static void print_text(const scene *s, const machine_config *mc, const char *sch
            (unsigned long long)r->messages, (unsigned long long)r->bytes,
            (unsigned long long)r->events, wall, cli_peak_rss_mb());
     if (!r->fits) printf("  %s\n", r->does_not_fit);
+    if (note) exp_model_print_auto(stdout, scheme, note, exp_seconds(r->frame_ps));
 }
 
 /* What one run takes besides its scene and machine. */
@@ -32,6 +35,7 @@ typedef struct run_args {
     bool json;
     obs_request rq;
     int trace_max;
+    const obs_model_note *note; /* --scheme auto: what the model said */
 } run_args;
 
 /* The frame cc, its observers and its outputs; exit status per cli.h. */
@@ -61,9 +65,10 @@ static int run(const scene *s, const machine_config *mc, const run_args *a, comp
         cli_error("%s", err);
         status = CLI_INTERNAL;
     } else if (a->json) {
-        obs_result_json(stdout, s, mc, a->scheme, &res, &img, wall, cli_peak_rss_mb());
+        obs_result_json_note(stdout, s, mc, a->scheme, &res, &img, wall, cli_peak_rss_mb(),
+                             a->note);
     } else {
-        print_text(s, mc, a->scheme, &res, wall);
+        print_text(s, mc, a->scheme, &res, wall, a->note);
     }
     obs_free(watch);
     comp_result_free(&res);
@@ -126,12 +131,16 @@ int cmd_run(int argc, char **argv) {
     int shaped = machine_choose_shape(&mc, a.procs, a.mesh, &cc.rows, &cc.cols, err, sizeof err);
     if (shaped == MACHINE_NO_DEFAULT_SHAPE)
         return cli_usage_error(&spec, "%s (give --mesh RxC)", err);
-    if (shaped || !comp_scheme_accepts(a.scheme, cc.rows, cc.cols, err, sizeof err))
+    bool is_auto = !strcmp(a.scheme, "auto");
+    if (shaped || (!is_auto && !comp_scheme_accepts(a.scheme, cc.rows, cc.cols, err, sizeof err)))
         return cli_usage_error(&spec, "%s", err);
     scene s;
     if (cli_scene_load(&so, &s)) return CLI_USAGE;
     cc.s = &s;
     cli_frame_size(&fo, &s, &cc.width, &cc.height);
+    obs_model_note note;
+    if (is_auto && cli_auto_scheme(&cc, &a.scheme, &note)) return scene_free(&s), CLI_USAGE;
+    a.note = is_auto ? &note : NULL;
     int rc = cli_host_check(&spec, &ho, exp_run_host_bytes(a.procs, &s, cc.width, cc.height),
                             "the frame")
                  ? CLI_USAGE

@@ -61,7 +61,8 @@ int cmd_sweep(int argc, char **argv) {
     const char *schemes = NULL, *procs = NULL, *set_sweep = NULL, *csv_out = NULL;
     int jobs = 2;
     const cli_opt own[] = {
-        {"--schemes", "a,b", "the schemes, in the order of the results", CLI_TEXT, &schemes, 0, 0},
+        {"--schemes", "a,b", "the schemes (auto: the model's choice), in order", CLI_TEXT, &schemes,
+         0, 0},
         {"--procs", "P1,P2", "the processor counts", CLI_TEXT, &procs, 0, 0},
         {"--set-sweep", "KEY=V1,V2", "one machine key over values, each set as --set does",
          CLI_TEXT, &set_sweep, 0, 0},

@@ -16,6 +16,7 @@ static const command commands[] = {
     {"scene", cmd_scene, "a scene's statistics, and its NFF"},
     {"render", cmd_render, "one serial frame of a scene to OpenEXR and PNG"},
     {"run", cmd_run, "one frame on the simulated Delta with a composition scheme"},
+    {"model", cmd_model, "the performance model of one frame; --validate checks it"},
     {"sweep", cmd_sweep, "a grid of frames: schemes x processor counts x a machine key"},
     {"net", cmd_net, "the machine's network and NX figures (pingpong, exchange)"},
     {"calibrate", cmd_calibrate, "fit the free node costs to Table 2; --holdout checks it"},

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "io/csv.h"
 #include "io/outfile.h"
 
 /* "deltasim: <message>" and a newline on stderr. */
@@ -228,22 +229,11 @@ int cli_machine_load(const cli_machine_opts *mo, machine_config *mc) {
         cli_error("%s", err);
         return -1;
     }
-    for (int i = 0; i < mo->set.n; i++) {
-        const char *kv = mo->set.item[i], *eq = strchr(kv, '=');
-        char key[128];
-        if (!eq || eq == kv || (size_t)(eq - kv) >= sizeof key) {
-            cli_error("--set '%s': expected SECTION.KEY=VALUE, e.g. "
-                      "nx.send_overhead_cycles=3200",
-                      kv);
-            return -1;
-        }
-        memcpy(key, kv, (size_t)(eq - kv));
-        key[eq - kv] = '\0';
-        if (machine_config_set(mc, key, eq + 1, "--set", err, sizeof err)) {
+    for (int i = 0; i < mo->set.n; i++)
+        if (machine_config_set_kv(mc, mo->set.item[i], "--set", err, sizeof err)) {
             cli_error("%s", err);
             return -1;
         }
-    }
     /* the file's [costs] and the settings against what the nodes count */
     if (comp_check_machine(mc, err, sizeof err)) {
         cli_error("%s", err);
@@ -264,13 +254,7 @@ int cli_scene_load(const scene_options *so, scene *s) {
 
 /* See cli.h. */
 void cli_frame_size(const cli_frame_opts *fo, const scene *s, int *w, int *h) {
-    int width = fo->width, height = fo->height;
-    if (width && !height)
-        height = (int)(((long long)width * s->view.height + s->view.width / 2) / s->view.width);
-    if (height && !width)
-        width = (int)(((long long)height * s->view.width + s->view.height / 2) / s->view.height);
-    *w = width;
-    *h = height;
+    scene_frame_size(s, fo->width, fo->height, w, h);
 }
 
 /* See cli.h. */
@@ -282,40 +266,19 @@ comp_options cli_comp_options(const cli_frame_opts *fo) {
 
 /* See cli.h. */
 int cli_split(const char *cmd, const char *opt, char *text, const char **items, int *n, int max) {
-    char whole[256];
+    char whole[256], err[64];
     snprintf(whole, sizeof whole, "%s", text);
-    *n = 0;
-    for (char *tok = text;;) {
-        char *comma = strchr(tok, ',');
-        if (comma) *comma = '\0';
-        if (!*tok) {
-            cli_error("%s: %s '%s': an empty item", cmd, opt, whole);
-            return -1;
-        }
-        if (*n == max) {
-            cli_error("%s: %s '%s': more than %d items", cmd, opt, whole, max);
-            return -1;
-        }
-        items[(*n)++] = tok;
-        if (!comma) return 0;
-        tok = comma + 1;
-    }
+    int rc = io_split_list(text, items, n, max, err, sizeof err);
+    if (rc) cli_error("%s: %s '%s': %s", cmd, opt, whole, err);
+    return rc;
 }
 
 /* See cli.h. */
 int cli_write(const char *path, void (*print)(FILE *f, void *arg), void *arg) {
-    io_out o;
     char err[4400];
-    if (io_out_open(&o, path, err, sizeof err)) {
-        cli_error("%s", err);
-        return -1;
-    }
-    print(o.f, arg);
-    if (io_out_commit(&o, err, sizeof err)) {
-        cli_error("%s", err);
-        return -1;
-    }
-    return 0;
+    int rc = io_out_write(path, print, arg, err, sizeof err);
+    if (rc) cli_error("%s", err);
+    return rc;
 }
 
 /* See cli.h: host benchmarking only, never simulated time. */

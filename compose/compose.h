@@ -147,5 +147,11 @@ void comp_scheme_list(char *buf, size_t len);
 /* Whether scheme `name` accepts a rows x cols partition; a reason in err
  * when it does not (or when the name is unknown). */
 bool comp_scheme_accepts(const char *name, int rows, int cols, char *err, size_t errlen);
+/* The final owner map scheme `name` gives a rows x cols partition of a
+ * width x height image, into *out (free with rast_regions_free): for a
+ * model of the scheme that needs to know where pixels go. 0, or -1 with a
+ * reason (unknown name, an image too small for the mesh, no memory). */
+int comp_scheme_final_map(const char *name, int rows, int cols, int width, int height,
+                          rast_regions *out, char *err, size_t errlen);
 
 #endif

@@ -48,3 +48,23 @@ bool comp_scheme_accepts(const char *name, int rows, int cols, char *err, size_t
     }
     return !s->check || s->check(rows, cols, err, errlen) == 0;
 }
+
+/* See compose.h. The scheme's own map function, given the few fields of
+ * the shared state it reads (shape and image size). */
+int comp_scheme_final_map(const char *name, int rows, int cols, int width, int height,
+                          rast_regions *out, char *err, size_t errlen) {
+    const comp_scheme *s = comp_scheme_find(name);
+    if (!s) {
+        snprintf(err, errlen, "unknown scheme '%s'", name ? name : "(none)");
+        return -1;
+    }
+    comp_shared sh;
+    memset(&sh, 0, sizeof sh);
+    sh.rows = rows;
+    sh.cols = cols;
+    sh.procs = rows * cols;
+    sh.width = width;
+    sh.height = height;
+    sh.scheme = s;
+    return s->regions(&sh, out, err, errlen);
+}

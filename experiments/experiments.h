@@ -51,6 +51,8 @@ typedef struct exp_cell {
     int width, height;        /* image size; 0, 0: the scene's view      */
     comp_options opt;         /* scheme parameters; zero: defaults       */
     const machine_config *mc; /* NULL: the machine the run is given      */
+    bool auto_pick;           /* scheme chosen by the model (auto)       */
+    double model_frame_s;     /* then: the model's frame                 */
     /* output */
     exp_result r;
 } exp_cell;
@@ -67,6 +69,14 @@ int exp_run_cells(exp_cell *cells, int n, const machine_config *mc, int jobs, co
 double exp_cell_rate(const exp_cell *c);
 /* Simulated picoseconds as seconds, the one conversion every output uses. */
 static inline double exp_seconds(int64_t ps) { return (double)ps / 1e12; }
+
+/* ============================================================ scenes */
+
+/* A scene's statistics (triangles, bytes, bounds, lights, materials,
+ * two-sided triangles, view, dealing) as one JSON object or a few lines
+ * of text. */
+void exp_scene_print_json(FILE *f, const scene *s, int deal);
+void exp_scene_print_text(FILE *f, const scene *s, int deal);
 
 /* ============================================================ sweeps */
 
@@ -89,13 +99,19 @@ typedef struct exp_sweep_spec {
 
 typedef struct exp_sweep {
     exp_sweep_spec spec;
+    bool has_auto;       /* a scheme "auto": the model's choice per cell */
+    char unknown[256];   /* then: registered schemes the model does not know */
     machine_config *mcs; /* one per value (or one)                  */
     exp_cell *cells;     /* value, then scheme, then procs          */
     int ncells;
 } exp_sweep;
 
 /* Check every cell of the grid against machine mc (shapes, schemes, each
- * value as `--set-sweep` would set it) before anything runs. Returns 0,
+ * value as `--set-sweep` would set it) before anything runs. The scheme
+ * "auto" stands for the scheme the performance model predicts fastest for
+ * each processor count and value (experiments/model.h): the cell runs
+ * that scheme and keeps the model's frame; the outputs name it "auto"
+ * with two more columns, chosen and model_frame_s. Returns 0,
  * or -1 with a message in err (nothing kept). */
 int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_config *mc, char *err,
                     size_t errlen);
@@ -200,6 +216,9 @@ int exp_bands_run(const exp_bands *b, const machine_config *mc, const exp_cell *
 
 typedef struct exp_t2 {
     scene scenes[EXP_T2_NSCENES];
+    bool with_auto; /* exp_t2_add_auto ran: the autos hold results */
+    exp_cell autos[EXP_T2_NSCENES * EXP_PAPER_NPROCS];
+    char unknown[256];
     exp_cell cells[EXP_T2_NCELLS];
     exp_cell limits[EXP_PAPER_NLIMITS];
     bool banded;
@@ -216,6 +235,12 @@ int exp_t2_run(exp_t2 *t, const machine_config *mc, int jobs, char *err, size_t 
 int exp_t2_bands(exp_t2 *t, const machine_config *mc, const exp_bands *b, int jobs, char *err,
                  size_t errlen);
 void exp_t2_free(exp_t2 *t);
+/* After exp_t2_run: per scene and processor count, the scheme the
+ * performance model predicts fastest among every registered scheme
+ * (experiments/model.h), run; the outputs add an "auto" row (text: the
+ * rates, the chosen schemes and the model's rates; CSV: rows of scheme
+ * "auto" with the columns chosen and model_frame_s). 0, or -1 with err. */
+int exp_t2_add_auto(exp_t2 *t, const machine_config *mc, int jobs, char *err, size_t errlen);
 /* The cell of scene si, scheme ki, processor count index pi. */
 exp_cell *exp_t2_cell(exp_t2 *t, int si, int ki, int pi);
 

@@ -9,7 +9,11 @@
 #include <string.h>
 
 #include "experiments/experiments.h"
+#include "experiments/model.h"
 #include "io/csv.h"
+
+static int build_cells(exp_sweep *sw, const exp_sweep_spec *spec, const exp_mstats *st, char *err,
+                       size_t errlen);
 
 /* See experiments.h. */
 int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_config *mc, char *err,
@@ -34,6 +38,22 @@ int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_con
             return -1;
         }
     }
+    exp_mstats st;
+    for (int k = 0; k < spec->nschemes; k++) sw->has_auto |= !strcmp(spec->schemes[k], "auto");
+    if (sw->has_auto && exp_mstats_measure(spec->s, spec->width, spec->height, &st, err, errlen)) {
+        exp_sweep_free(sw);
+        return -1;
+    }
+    int rc = build_cells(sw, spec, sw->has_auto ? &st : NULL, err, errlen);
+    if (sw->has_auto) exp_mstats_free(&st);
+    if (rc) exp_sweep_free(sw);
+    return rc;
+}
+
+/* The cells of exp_sweep_build (st: the serial pass, for "auto"). */
+static int build_cells(exp_sweep *sw, const exp_sweep_spec *spec, const exp_mstats *st, char *err,
+                       size_t errlen) {
+    int nv = spec->set_key ? spec->nvalues : 1;
     exp_cell *c = sw->cells;
     for (int v = 0; v < nv; v++)
         for (int k = 0; k < spec->nschemes; k++)
@@ -48,11 +68,19 @@ int exp_sweep_build(exp_sweep *sw, const exp_sweep_spec *spec, const machine_con
                                 .opt = spec->opt,
                                 .mc = &sw->mcs[v]};
                 if (machine_choose_shape(&sw->mcs[v], c->procs, NULL, &c->rows, &c->cols, err,
-                                         errlen) ||
-                    !comp_scheme_accepts(c->scheme, c->rows, c->cols, err, errlen)) {
-                    exp_sweep_free(sw);
+                                         errlen))
                     return -1;
+                if (st && !strcmp(c->scheme, "auto")) {
+                    exp_model m;
+                    if (exp_model_auto(st, c->mc, c->rows, c->cols, c->deal, &c->opt, &m,
+                                       sw->unknown, sizeof sw->unknown, err, errlen))
+                        return -1;
+                    for (int i = 0; i < comp_scheme_count(); i++)
+                        if (!strcmp(comp_scheme_name(i), m.scheme)) c->scheme = comp_scheme_name(i);
+                    c->auto_pick = true;
+                    c->model_frame_s = m.frame_s;
                 }
+                if (!comp_scheme_accepts(c->scheme, c->rows, c->cols, err, errlen)) return -1;
             }
     return 0;
 }
@@ -85,8 +113,9 @@ static const char *value_of(const exp_sweep *sw, int i) {
 void exp_sweep_print_text(const exp_sweep *sw, FILE *f) {
     const char *key = sw->spec.set_key;
     if (key) fprintf(f, "%-24s ", key);
-    fprintf(f, "%-8s %6s %7s %14s %12s %12s %12s %12s %9s %12s %5s\n", "scheme", "procs", "mesh",
-            "tri_per_s", "frame_s", "render_s", "compose_s", "idle_s", "messages", "bytes", "fits");
+    fprintf(f, "%-8s %6s %7s %14s %12s %12s %12s %12s %9s %12s %5s%s\n", "scheme", "procs", "mesh",
+            "tri_per_s", "frame_s", "render_s", "compose_s", "idle_s", "messages", "bytes", "fits",
+            sw->has_auto ? "   chosen  model_frame_s" : "");
     for (int i = 0; i < sw->ncells; i++) {
         const exp_cell *c = &sw->cells[i];
         char mesh[24];
@@ -97,12 +126,16 @@ void exp_sweep_print_text(const exp_sweep *sw, FILE *f) {
                     "-", "-", "-", "-", "-", "-", "-", "-", "failed");
             continue;
         }
-        fprintf(f, "%-8s %6d %7s %14.0f %12.6f %12.6f %12.6f %12.6f %9llu %12llu %5s\n", c->scheme,
-                c->procs, mesh, exp_cell_rate(c), exp_seconds(c->r.frame_ps),
-                exp_seconds(c->r.render_ps), exp_seconds(c->r.compose_ps),
-                exp_seconds(c->r.idle_ps), (unsigned long long)c->r.messages,
-                (unsigned long long)c->r.bytes, c->r.fits ? "yes" : "no");
+        fprintf(f, "%-8s %6d %7s %14.0f %12.6f %12.6f %12.6f %12.6f %9llu %12llu %5s",
+                c->auto_pick ? "auto" : c->scheme, c->procs, mesh, exp_cell_rate(c),
+                exp_seconds(c->r.frame_ps), exp_seconds(c->r.render_ps),
+                exp_seconds(c->r.compose_ps), exp_seconds(c->r.idle_ps),
+                (unsigned long long)c->r.messages, (unsigned long long)c->r.bytes,
+                c->r.fits ? "yes" : "no");
+        if (c->auto_pick) fprintf(f, " %8s %14.6f", c->scheme, c->model_frame_s);
+        fputc('\n', f);
     }
+    if (sw->unknown[0]) fprintf(f, "auto: schemes the model does not know: %s\n", sw->unknown);
 }
 
 /* A number column: ",V" in the shortest form that reads back, or "," when
@@ -123,12 +156,14 @@ void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
         io_csv_field(f, key);
         fputc(',', f);
     }
-    fputs("mesh,idle_s,messages,bytes\n", f);
+    fputs(sw->has_auto ? "mesh,idle_s,messages,bytes,chosen,model_frame_s\n"
+                       : "mesh,idle_s,messages,bytes\n",
+          f);
     for (int i = 0; i < sw->ncells; i++) {
         const exp_cell *c = &sw->cells[i];
         bool ran = c->r.status == 0, fits = ran && c->r.fits;
         io_csv_field(f, c->scene_name);
-        fprintf(f, ",%s,%d", c->scheme, c->procs);
+        fprintf(f, ",%s,%d", c->auto_pick ? "auto" : c->scheme, c->procs);
         number_col(f, fits, exp_cell_rate(c));
         number_col(f, fits, exp_seconds(c->r.frame_ps));
         number_col(f, fits, exp_seconds(c->r.render_ps));
@@ -140,13 +175,18 @@ void exp_sweep_print_csv(const exp_sweep *sw, FILE *f) {
             io_csv_field(f, value_of(sw, i));
         }
         if (!ran) { /* no numbers: the cell failed (exp_sweep_run names why) */
-            fputs(",,,,\n", f);
-            continue;
+            fputs(",,,,", f);
+        } else {
+            fprintf(f, ",%dx%d", c->r.rows, c->r.cols);
+            number_col(f, true, exp_seconds(c->r.idle_ps));
+            fprintf(f, ",%llu,%llu", (unsigned long long)c->r.messages,
+                    (unsigned long long)c->r.bytes);
         }
-        fprintf(f, ",%dx%d", c->r.rows, c->r.cols);
-        number_col(f, true, exp_seconds(c->r.idle_ps));
-        fprintf(f, ",%llu,%llu\n", (unsigned long long)c->r.messages,
-                (unsigned long long)c->r.bytes);
+        if (sw->has_auto) {
+            fprintf(f, ",%s", c->auto_pick ? c->scheme : "");
+            number_col(f, c->auto_pick, c->model_frame_s);
+        }
+        fputc('\n', f);
     }
 }
 

@@ -37,6 +37,8 @@ static int failed_cell(const exp_cell *cells, int n, char *err, size_t errlen) {
     return -1;
 }
 
+static void auto_rows(exp_t2 *t, FILE *f, bool md, int si, char cells[][24]);
+
 /* Build the scenes and run every cell (experiments.h). */
 int exp_t2_run(exp_t2 *t, const machine_config *mc, int jobs, char *err, size_t errlen) {
     memset(t, 0, sizeof *t);
@@ -194,6 +196,8 @@ static void summary_text(exp_t2 *t, FILE *f) {
 
 /* The table, as text or Markdown. */
 static void print_table(exp_t2 *t, FILE *f, bool md) {
+    if (t->with_auto && t->unknown[0])
+        fprintf(f, "auto: schemes the model does not know: %s\n", t->unknown);
     char cells[EXP_PAPER_NPROCS][24];
     for (int pi = 0; pi < EXP_PAPER_NPROCS; pi++)
         snprintf(cells[pi], 24, "%d", exp_paper_procs[pi]);
@@ -218,9 +222,26 @@ static void print_table(exp_t2 *t, FILE *f, bool md) {
             row(f, md, label, cells);
             if (any_paper) paper_rows(t, f, md, si, ki);
         }
+        if (t->with_auto) auto_rows(t, f, md, si, cells);
     }
     fputc('\n', f);
     summary_text(t, f);
+}
+
+/* The auto rows of scene si: the simulated rates of the chosen schemes,
+ * their names, and the model's rates. */
+static void auto_rows(exp_t2 *t, FILE *f, bool md, int si, char cells[][24]) {
+    const char *label[3] = {md ? "auto" : "  auto", md ? "chosen" : "    chosen",
+                            md ? "model" : "    model"};
+    for (int k = 0; k < 3; k++) {
+        for (int pi = 0; pi < EXP_PAPER_NPROCS; pi++) {
+            const exp_cell *c = &t->autos[si * EXP_PAPER_NPROCS + pi];
+            if (k == 0) rate_text(c, cells[pi], 24);
+            else if (k == 1) snprintf(cells[pi], 24, "%s", c->scheme);
+            else snprintf(cells[pi], 24, "%.1fK", c->s->ntris / c->model_frame_s / 1000);
+        }
+        row(f, md, label[k], cells);
+    }
 }
 
 /* The key of band j without its section, or "-". */
@@ -282,33 +303,44 @@ static void time_col(FILE *f, const exp_cell *c, sim_time ps) {
 }
 
 /* One CSV row per cell (experiments.h). */
+/* A cell's CSV row (banded: with the band of i >= 0; the auto columns
+ * when the table has them). */
+static void csv_row(exp_t2 *t, FILE *f, const exp_cell *c, int i) {
+    fprintf(f, "%s,%s,%d,", c->scene_name, c->auto_pick ? "auto" : c->scheme, c->procs);
+    if (c->r.fits) io_csv_number(f, exp_cell_rate(c));
+    time_col(f, c, c->r.frame_ps);
+    time_col(f, c, c->r.render_ps);
+    time_col(f, c, c->r.compose_ps);
+    fprintf(f, ",%s,", c->r.fits ? "yes" : "no");
+    io_csv_field(f, t->machine);
+    if (t->banded && (i < 0 || !is_banded(c))) {
+        fputs(",,,,", f);
+    } else if (t->banded) {
+        const exp_cell_band *b = &t->band[i];
+        if (b->hi > 0) {
+            fputc(',', f);
+            io_csv_number(f, b->lo);
+            fputc(',', f);
+            io_csv_number(f, b->hi);
+        } else {
+            fputs(",,", f);
+        }
+        fprintf(f, ",%s,%s", b->widest < 0 ? "" : t->bands.keys[b->widest].name,
+                b->fit_flip < 0 ? "" : t->bands.keys[b->fit_flip].name);
+    }
+    if (t->with_auto) {
+        fprintf(f, ",%s,", c->auto_pick ? c->scheme : "");
+        if (c->auto_pick) io_csv_number(f, c->model_frame_s);
+    }
+    fputc('\n', f);
+}
+
+/* One CSV row per cell (experiments.h). */
 void exp_t2_print_csv(exp_t2 *t, FILE *f) {
     fputs("scene,scheme,procs,tri_per_s,frame_s,render_s,compose_s,fits,machine", f);
-    fputs(t->banded ? ",tri_per_s_lo,tri_per_s_hi,widest_key,fit_flip_key\n" : "\n", f);
-    for (int i = 0; i < EXP_T2_NCELLS; i++) {
-        const exp_cell *c = &t->cells[i];
-        fprintf(f, "%s,%s,%d,", c->scene_name, c->scheme, c->procs);
-        if (c->r.fits) io_csv_number(f, exp_cell_rate(c));
-        time_col(f, c, c->r.frame_ps);
-        time_col(f, c, c->r.render_ps);
-        time_col(f, c, c->r.compose_ps);
-        fprintf(f, ",%s,", c->r.fits ? "yes" : "no");
-        io_csv_field(f, t->machine);
-        if (t->banded && !is_banded(c)) {
-            fputs(",,,,", f);
-        } else if (t->banded) {
-            const exp_cell_band *b = &t->band[i];
-            if (b->hi > 0) {
-                fputc(',', f);
-                io_csv_number(f, b->lo);
-                fputc(',', f);
-                io_csv_number(f, b->hi);
-            } else {
-                fputs(",,", f);
-            }
-            fprintf(f, ",%s,%s", b->widest < 0 ? "" : t->bands.keys[b->widest].name,
-                    b->fit_flip < 0 ? "" : t->bands.keys[b->fit_flip].name);
-        }
-        fputc('\n', f);
-    }
+    if (t->banded) fputs(",tri_per_s_lo,tri_per_s_hi,widest_key,fit_flip_key", f);
+    fputs(t->with_auto ? ",chosen,model_frame_s\n" : "\n", f);
+    for (int i = 0; i < EXP_T2_NCELLS; i++) csv_row(t, f, &t->cells[i], i);
+    for (int i = 0; t->with_auto && i < EXP_T2_NSCENES * EXP_PAPER_NPROCS; i++)
+        csv_row(t, f, &t->autos[i], -1);
 }

@@ -81,3 +81,17 @@ int io_csv_read_number(const char *text, double *v) {
     *v = strtod(text, &end);
     return !*text || *end || errno || !isfinite(*v) || *v < 0 ? -1 : 0;
 }
+
+/* See csv.h. */
+int io_split_list(char *text, const char **items, int *n, int max, char *err, size_t errlen) {
+    *n = 0;
+    for (char *tok = text;;) {
+        char *comma = strchr(tok, ',');
+        if (comma) *comma = '\0';
+        if (!*tok) return snprintf(err, errlen, "an empty item"), -1;
+        if (*n == max) return snprintf(err, errlen, "more than %d items", max), -1;
+        items[(*n)++] = tok;
+        if (!comma) return 0;
+        tok = comma + 1;
+    }
+}

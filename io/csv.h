@@ -28,4 +28,8 @@ int io_csv_split(char *record, char **field, int max);
  * more, into *v. 0, or -1. */
 int io_csv_read_number(const char *text, double *v);
 
+/* Split a comma list in place into items (at most max of them, *n of
+ * them): 0, or -1 with "an empty item" or "more than MAX items" in err. */
+int io_split_list(char *text, const char **items, int *n, int max, char *err, size_t errlen);
+
 #endif

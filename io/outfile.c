@@ -240,3 +240,12 @@ bool io_out_same(const char *a, const char *b) {
     return pa.exists == pb.exists && pa.dev == pb.dev && pa.ino == pb.ino && !pa.device &&
            !strcmp(pa.name, pb.name);
 }
+
+/* See outfile.h. */
+int io_out_write(const char *path, void (*print)(FILE *f, void *arg), void *arg, char *err,
+                 size_t errlen) {
+    io_out o;
+    if (io_out_open(&o, path, err, errlen)) return -1;
+    print(o.f, arg);
+    return io_out_commit(&o, err, errlen);
+}

@@ -52,6 +52,11 @@ const char *io_out_name(io_out *o);
  * 0, or -1 with "PATH: why" in err after removing the temporary. */
 int io_out_commit(io_out *o, char *err, size_t errlen);
 
+/* Write path as an output file through print(f, arg): io_out_open, the
+ * printing, io_out_commit. 0, or -1 with their message in err. */
+int io_out_write(const char *path, void (*print)(FILE *f, void *arg), void *arg, char *err,
+                 size_t errlen);
+
 /* Give up: close and remove the temporary; the target is untouched. */
 void io_out_abort(io_out *o);
 

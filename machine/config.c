@@ -662,3 +662,20 @@ int machine_choose_shape(const machine_config *cfg, int procs, const char *mesh,
     *cols = c;
     return 0;
 }
+
+/* See config.h. */
+int machine_config_set_kv(machine_config *cfg, const char *kv, const char *source, char *err,
+                          size_t errlen) {
+    const char *eq = strchr(kv, '=');
+    char key[128];
+    if (!eq || eq == kv || (size_t)(eq - kv) >= sizeof key) {
+        snprintf(err, errlen,
+                 "%s '%s': expected SECTION.KEY=VALUE, e.g. "
+                 "nx.send_overhead_cycles=3200",
+                 source, kv);
+        return -1;
+    }
+    memcpy(key, kv, (size_t)(eq - kv));
+    key[eq - kv] = '\0';
+    return machine_config_set(cfg, key, eq + 1, source, err, errlen);
+}

@@ -128,6 +128,12 @@ int machine_config_parse(const char *text, const char *name, machine_config *cfg
 int machine_config_set(machine_config *cfg, const char *name, const char *value, const char *source,
                        char *err, size_t errlen);
 
+/* machine_config_set from "SECTION.KEY=VALUE" (a --set argument):
+ * 0, or -1 with the message in err (no '=' or an empty key, and what
+ * machine_config_set says). */
+int machine_config_set_kv(machine_config *cfg, const char *kv, const char *source, char *err,
+                          size_t errlen);
+
 /* Load the machine file a command should use: `path` when given, else
  * $DELTASIM_MACHINE when set, else machine/delta.ini next to the running
  * executable, else ../share/deltasim/machine/delta.ini from it (the

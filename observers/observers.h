@@ -73,6 +73,19 @@ void obs_free(obs_run *o);
  * simulated). What `deltasim run --json` prints. */
 void obs_result_json(FILE *f, const scene *s, const machine_config *mc, const char *scheme,
                      const comp_result *r, const rast_frame *img, double wall, double rss_mb);
+/* What the performance model said of a run whose scheme it chose
+ * (--scheme auto): the scheme is the chosen one; the model's frame; the
+ * registered schemes it does not know ("" when none). */
+typedef struct obs_model_note {
+    double model_frame_s;
+    const char *unknown;
+} obs_model_note;
+/* obs_result_json with, when note is not NULL, "auto": true, the model's
+ * frame and its relative error against the simulated frame, and the
+ * schemes it does not know. */
+void obs_result_json_note(FILE *f, const scene *s, const machine_config *mc, const char *scheme,
+                          const comp_result *r, const rast_frame *img, double wall, double rss_mb,
+                          const obs_model_note *note);
 
 /* ------------------------------------------------------------ trace */
 

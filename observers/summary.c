@@ -9,8 +9,9 @@
 static double secs(sim_time ps) { return (double)ps / 1e12; }
 
 /* See observers.h. */
-void obs_result_json(FILE *f, const scene *s, const machine_config *mc, const char *scheme,
-                     const comp_result *r, const rast_frame *img, double wall, double rss_mb) {
+void obs_result_json_note(FILE *f, const scene *s, const machine_config *mc, const char *scheme,
+                          const comp_result *r, const rast_frame *img, double wall, double rss_mb,
+                          const obs_model_note *note) {
     char mesh[32], hash[32];
     snprintf(mesh, sizeof mesh, "%dx%d", r->rows, r->cols);
     snprintf(hash, sizeof hash, "%016llx", (unsigned long long)rast_frame_hash(img));
@@ -71,5 +72,18 @@ void obs_result_json(FILE *f, const scene *s, const machine_config *mc, const ch
     io_json_num(f, "host_peak_rss_mb", rss_mb);
     io_json_bool(f, "fits", r->fits);
     if (!r->fits) io_json_str(f, "does_not_fit", r->does_not_fit, 0);
+    if (note) {
+        io_json_bool(f, "auto", 1);
+        io_json_num(f, "model_frame_s", note->model_frame_s);
+        io_json_num(f, "model_error",
+                    r->frame_ps ? note->model_frame_s / secs(r->frame_ps) - 1 : 0);
+        io_json_str(f, "model_unknown", note->unknown, 0);
+    }
     fputs("}\n", f);
+}
+
+/* See observers.h. */
+void obs_result_json(FILE *f, const scene *s, const machine_config *mc, const char *scheme,
+                     const comp_result *r, const rast_frame *img, double wall, double rss_mb) {
+    obs_result_json_note(f, s, mc, scheme, r, img, wall, rss_mb, NULL);
 }

@@ -129,4 +129,9 @@ void scene_bounds(const scene *s, float lo[3], float hi[3]);
  * --deal was not given). */
 int scene_deal_granularity(const scene_options *o);
 
+/* The image size of a frame asked for as width x height: one side given
+ * (the other 0) gets the other from the view's aspect, rounded; 0 x 0
+ * stays (the view's own size). */
+void scene_frame_size(const scene *s, int width, int height, int *w, int *h);
+
 #endif
