@@ -32,7 +32,12 @@ typedef struct mctx {
     double fbar;               /* mean fragments a node                          */
     double wratio;             /* pixels written / tested on one node            */
     double *tab;               /* max_depth + 1 entries, scratch                 */
-    double *reg;               /* P entries, scratch                             */
+    double *inj, *ej;          /* per node: when its injection / ejection channel is free */
+    int deal;
+    double *fsmall;    /* per node: fragments of its triangles that are not big */
+    double fbar_small; /* their mean                                           */
+    bool small;        /* tab is read at the depth without big fragments       */
+    double *reg;       /* P entries, scratch                             */
     exp_model *out;
 } mctx;
 
@@ -82,21 +87,10 @@ static double recv_cyc(const mctx *x, double n) {
     return x->handle + x->recv_ov + x->recv_b * n * x->rec + x->merge * n;
 }
 
-/* The most messages of a ring shift by j on a line of k nodes (s sends to
- * (s + j) mod k) that cross one channel in one direction. */
-static double shift_load(int k, int j) {
-    int best = 0;
-    for (int i = 0; i + 1 < k; i++) {
-        int east = 0, west = 0;
-        for (int s = 0; s < k; s++) {
-            int d = (s + j) % k;
-            if (s <= i && d > i) east++;
-            if (s > i && d <= i) west++;
-        }
-        if (east > best) best = east;
-        if (west > best) best = west;
-    }
-    return best;
+/* The depth tab is read at for pixel p: without its big triangle's
+ * fragment when the table is of actives (tab_active). */
+static inline uint32_t depth_at(const mctx *x, size_t p) {
+    return x->st->depth[p] - (x->small && x->st->big[p] ? 1 : 0);
 }
 
 /* tab[d] = 1 - (1 - g/P)^d: the chance that one of g nodes out of P holds
@@ -105,6 +99,7 @@ static double shift_load(int k, int j) {
 static void tab_active(mctx *x, double g) {
     double q = 1.0 - g / x->P;
     double v = 1.0;
+    x->small = true;
     for (uint32_t d = 0; d <= x->st->max_depth; d++) {
         x->tab[d] = 1.0 - v;
         v *= q;
@@ -113,6 +108,7 @@ static void tab_active(mctx *x, double g) {
 
 /* tab[d] = d: fragments. */
 static void tab_frags(mctx *x) {
+    x->small = false;
     for (uint32_t d = 0; d <= x->st->max_depth; d++) x->tab[d] = d;
 }
 
@@ -121,10 +117,10 @@ static void region_sums(mctx *x) {
     const rast_regions *m = &x->map;
     for (int i = 0; i < x->P; i++) x->reg[i] = 0;
     for (int y = 0; y < m->height; y++) {
-        const uint32_t *d = x->st->depth + (size_t)y * m->width;
+        size_t row = (size_t)y * m->width;
         for (int j = 0; j < m->ncols; j++) {
             double s = 0;
-            for (int px = m->xcut[j]; px < m->xcut[j + 1]; px++) s += x->tab[d[px]];
+            for (int px = m->xcut[j]; px < m->xcut[j + 1]; px++) s += x->tab[depth_at(x, row + px)];
             x->reg[m->owner[(size_t)y * m->ncols + j]] += s;
         }
     }
@@ -158,6 +154,8 @@ static double harmonic_binomial(uint32_t d, double q) {
 /* The per-node sums of the dealt triangles (exact: the deal is known). */
 static void node_sums(mctx *x, int deal) {
     const exp_mstats *st = x->st;
+    double big_at = EXP_MODEL_BIG_SHARE * st->width * st->height;
+    x->deal = deal;
     for (size_t i = 0; i < st->ntris; i++) {
         int n = (int)((i / (size_t)deal) % (size_t)x->P);
         const exp_mtri *t = &st->tri[i];
@@ -166,8 +164,10 @@ static void node_sums(mctx *x, int deal) {
         x->frag[n] += t->frags;
         x->ntri[n] += 1;
         if (t->frags > x->big[n]) x->big[n] = t->frags;
+        if (t->frags < big_at) x->fsmall[n] += t->frags;
     }
     x->fbar = (double)st->fragments / x->P;
+    for (int n = 0; n < x->P; n++) x->fbar_small += x->fsmall[n] / x->P;
     double tested = 0, written = 0, q = 1.0 / x->P;
     for (size_t p = 0; p < (size_t)st->width * st->height; p++) {
         uint32_t d = st->depth[p];
@@ -199,12 +199,56 @@ static double full_render(const mctx *x, int n) {
  * that grows with its fragments, at most the `area` it falls in and its
  * fragments (a node holding a triangle that covers the floor). */
 static double node_act(const mctx *x, int n, double a, double area) {
-    double v = x->fbar > 0 ? a * x->frag[n] / x->fbar : a;
+    double v = x->fbar_small > 0 ? a * x->fsmall[n] / x->fbar_small : a;
     if (v > area) v = area;
-    return v > x->frag[n] ? x->frag[n] : v;
+    return v > x->fsmall[n] ? x->fsmall[n] : v;
+}
+
+/* The node a triangle is dealt to. */
+static int node_of(const mctx *x, uint32_t tri) {
+    return (int)((tri / (uint32_t)x->deal) % (uint32_t)x->P);
+}
+
+/* What big triangles add to the expected actives: for every pixel one
+ * covers, 1 - tab[d] (the chance that the other fragments leave the
+ * pixel empty; the group holding the big one has it for sure) into
+ * acc[(its node / div) * P + the pixel's final owner]; acc holds
+ * (P / div) * P entries, zeroed here. */
+static void big_sums(const mctx *x, int div, double *acc) {
+    const rast_regions *m = &x->map;
+    memset(acc, 0, (size_t)(x->P / div) * x->P * sizeof *acc);
+    for (int y = 0; y < m->height; y++)
+        for (int j = 0; j < m->ncols; j++)
+            for (int px = m->xcut[j]; px < m->xcut[j + 1]; px++) {
+                size_t p = (size_t)y * m->width + px;
+                if (!x->st->big[p]) continue;
+                int key = node_of(x, x->st->big[p] - 1) / div;
+                acc[(size_t)key * x->P + m->owner[(size_t)y * m->ncols + j]] +=
+                    1 - x->tab[depth_at(x, p)];
+            }
 }
 
 /* ---- what the schemes share: stages of exchanges, channel loads ----- */
+
+/* Walk the XY route from s to d (along s's row, then d's column): with
+ * add, add b bytes to each mesh channel's count in ch (4 a node: west,
+ * east, north, south out of it); without, return the largest count on
+ * the route. */
+static double route(const mctx *x, int s, int d, double b, double *ch, bool add) {
+    int C = x->C, r = s / C, c = s % C, rd = d / C, cd = d % C;
+    double most = 0;
+    for (; c != cd; c += c < cd ? 1 : -1) {
+        double *v = &ch[((size_t)r * C + c) * 4 + (c < cd)];
+        if (add) *v += b;
+        else if (*v > most) most = *v;
+    }
+    for (; r != rd; r += r < rd ? 1 : -1) {
+        double *v = &ch[((size_t)r * C + c) * 4 + 2 + (r < rd)];
+        if (add) *v += b;
+        else if (*v > most) most = *v;
+    }
+    return most;
+}
 
 /* One stage of pairwise sends (node n sends out[n] records to dst[n], a
  * permutation, with isend, then crecv's the message meant for it, merges
@@ -212,19 +256,33 @@ static double node_act(const mctx *x, int n, double a, double area) {
  * for every node (a max-plus recurrence: a receive completes no sooner
  * than its message arrives, which leaves its sender after the sender's
  * own send software). `pre[n]` cycles of work come before the send (a
- * scan and pack; NULL: none); `load` messages share the busiest channel.
- * arr and in are P scratch entries. */
-static void stage(const mctx *x, double *t, const int *dst, const double *out, const double *pre,
-                  double load, double *arr, double *in) {
+ * scan and pack; NULL: none). A message's body streams no faster than
+ * its path's bottleneck, and no sooner than every message of the stage
+ * that shares its busiest channel has crossed it (net.h: worms hold their
+ * channels while they stream). arr, in: P scratch entries; ch: 4 P. */
+static void stage(mctx *x, double *t, const int *dst, const double *out, const double *pre,
+                  double *arr, double *in, double *ch) {
+    double hb = (double)x->mc->net.header_bytes, bw = (double)x->mc->net.channel_bandwidth;
+    memset(ch, 0, (size_t)x->P * 4 * sizeof *ch);
+    for (int n = 0; n < x->P; n++) route(x, n, dst[n], out[n] * x->rec + hb, ch, true);
     for (int n = 0; n < x->P; n++) {
         double sd = t[n] + sec(x, (pre ? pre[n] : 0) + send_cyc(x, out[n]));
-        arr[dst[n]] = sd + wire(x, out[n] * x->rec, hops(x, n, dst[n]), load);
+        double w = wire(x, out[n] * x->rec, hops(x, n, dst[n]), 1);
+        double shared = route(x, n, dst[n], 0, ch, false) / bw;
+        /* the sender's injection and the receiver's ejection channel take
+         * one worm at a time, also across stages: a message streams after
+         * the last one that used either */
+        double stream = wire(x, out[n] * x->rec, 0, 1);
+        double start = sd > x->inj[n] ? sd : x->inj[n], a = start + (w > shared ? w : shared);
+        if (x->ej[dst[n]] + stream > a) a = x->ej[dst[n]] + stream;
+        x->ej[dst[n]] = x->inj[n] = a;
+        arr[dst[n]] = a;
         in[dst[n]] = out[n];
         t[n] = sd; /* for now: its send done */
     }
     for (int n = 0; n < x->P; n++) {
         double got = (arr[n] > t[n] ? arr[n] : t[n]) + sec(x, recv_cyc(x, in[n]));
-        double sent = t[n] + wire(x, out[n] * x->rec, 0, load);
+        double sent = x->inj[n]; /* its own message's tail has left */
         t[n] = (got > sent ? got : sent) + sec(x, x->msgwait);
     }
 }
@@ -279,15 +337,25 @@ static void model_dpf(mctx *x) {
     double *out = calloc(Pz, sizeof *out), *pre = calloc(Pz, sizeof *pre);
     double *arr = calloc(Pz, sizeof *arr), *in = calloc(Pz, sizeof *in);
     int *dst = calloc(Pz, sizeof *dst);
+    double *ch = calloc(4 * Pz, sizeof *ch);
+    /* big triangles: what their node adds in each region (b1), and their
+     * row in phase 2 (bR) */
+    double *b1 = calloc(Pz * Pz, sizeof *b1), *bR = calloc((size_t)R * Pz, sizeof *bR);
+    double *s1 = calloc(Pz * (size_t)C, sizeof *s1);
     double col1[1024] = {0}, colg[1024] = {0}, colarea[1024] = {0};
-    if (!a1 || !ag || !area || !t || !m0 || !m1 || !m2 || !out || !pre || !arr || !in || !dst)
+    if (!a1 || !ag || !area || !t || !m0 || !m1 || !m2 || !out || !pre || !arr || !in || !dst ||
+        !ch || !b1 || !bR || !s1)
         goto out;
     tab_active(x, 1);
     region_sums(x);
+    big_sums(x, 1, b1);
     memcpy(a1, x->reg, Pz * sizeof *a1);
     tab_active(x, C);
     region_sums(x);
+    big_sums(x, C, bR);
     memcpy(ag, x->reg, Pz * sizeof *ag);
+    for (int n = 0; n < P; n++)
+        for (int k = 0; k < P; k++) s1[(size_t)n * C + k % C] += b1[(size_t)n * P + k];
     region_areas(x, area);
     double A1 = 0;
     for (int k = 0; k < P; k++) {
@@ -300,33 +368,41 @@ static void model_dpf(mctx *x) {
     for (int n = 0; n < P; n++) {
         double packed = 0;
         for (int j = 0; j < C; j++)
-            if (j != n % C) packed += node_act(x, n, col1[j], colarea[j]);
+            if (j != n % C) packed += node_act(x, n, col1[j], colarea[j]) + s1[(size_t)n * C + j];
         if (packed > packed_max) packed_max = packed;
         t[n] = sec(x, full_render(x, n) + x->scan * WH + x->pack * packed);
     }
     memcpy(m0, t, Pz * sizeof *t);
     /* phase 1, stage j: column c sends to (c + j) mod C of its row */
+    double sent = 0; /* records, all stages */
     for (int j = 1; j < C; j++) {
         for (int n = 0; n < P; n++) {
             int to = (n % C + j) % C;
             dst[n] = n - n % C + to;
-            out[n] = node_act(x, n, col1[to], colarea[to]);
+            out[n] = node_act(x, n, col1[to], colarea[to]) + s1[(size_t)n * C + to];
         }
-        stage(x, t, dst, out, NULL, shift_load(C, j), arr, in);
+        stage(x, t, dst, out, NULL, arr, in, ch);
+        for (int n = 0; n < P; n++) sent += out[n];
     }
     memcpy(m1, t, Pz * sizeof *t);
     /* the merged strip scanned and packed by final row, then phase 2 */
     for (int n = 0; n < P; n++) {
-        t[n] += sec(x, x->scan * colarea[n % C] + x->pack * (colg[n % C] - ag[n]));
+        double pk = 0;
+        for (int i = 0; i < R; i++) {
+            int k = i * C + n % C;
+            if (k != n) pk += ag[k] + bR[(size_t)(n / C) * P + k];
+        }
+        t[n] += sec(x, x->scan * colarea[n % C] + x->pack * pk);
         m2[n] = t[n];
     }
     for (int j = 1; j < R; j++) {
         for (int n = 0; n < P; n++) {
             int to = (n / C + j) % R;
             dst[n] = to * C + n % C;
-            out[n] = ag[dst[n]];
+            out[n] = ag[dst[n]] + bR[(size_t)(n / C) * P + dst[n]];
         }
-        stage(x, t, dst, out, NULL, shift_load(R, j), arr, in);
+        stage(x, t, dst, out, NULL, arr, in, ch);
+        for (int n = 0; n < P; n++) sent += out[n];
     }
     double *mark[4] = {m0, m1, m2, t};
     const char *names[4] = {"render, scan, pack", "phase 1: exchanges along the row",
@@ -334,14 +410,12 @@ static void model_dpf(mctx *x) {
     const char *states[4] = {"render", "compose", "render", "compose"};
     terms_of(x, mark, 4, names, states);
     x->out->messages = (double)P * ((C - 1) + (R - 1));
-    double sent = 0;
-    for (int k = 0; k < P; k++) sent += colg[k % C] - ag[k];
-    x->out->bytes = x->rec * ((double)P * A1 - (double)R * A1 + sent);
+    x->out->bytes = x->rec * sent;
     x->out->mem_bytes = mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes +
                         x->rec * (packed_max + (C - 1) * A1 / C);
 out:
     free(a1), free(ag), free(area), free(t), free(m0), free(m1), free(m2);
-    free(out), free(pre), free(arr), free(in), free(dst);
+    free(out), free(pre), free(arr), free(in), free(dst), free(ch), free(b1), free(bR), free(s1);
 }
 
 /* ---- direct send: full frame, P - 1 sends, P - 1 receives ----------- */
@@ -373,18 +447,21 @@ static void model_direct(mctx *x) {
     size_t Pz = (size_t)P;
     double *t = calloc(Pz, sizeof *t), *sd = calloc(Pz, sizeof *sd);
     double *scale = calloc(Pz, sizeof *scale), *fin = calloc(Pz, sizeof *fin);
-    double *area = calloc(Pz, sizeof *area), packed_max = 0;
-    if (!t || !sd || !scale || !fin || !area) goto out;
+    double *area = calloc(Pz, sizeof *area), packed_max = 0, packed_all = 0;
+    double *b1 = calloc(Pz * Pz, sizeof *b1); /* big triangles, as in DPF */
+    if (!t || !sd || !scale || !fin || !area || !b1) goto out;
     region_areas(x, area);
     tab_active(x, 1);
     region_sums(x);
+    big_sums(x, 1, b1);
     double A1 = 0, start = 0;
     for (int k = 0; k < P; k++) A1 += x->reg[k];
     for (int n = 0; n < P; n++) {
         double packed = 0;
         for (int d = 0; d < P; d++)
-            if (d != n) packed += node_act(x, n, x->reg[d], area[d]);
+            if (d != n) packed += node_act(x, n, x->reg[d], area[d]) + b1[(size_t)n * P + d];
         if (packed > packed_max) packed_max = packed;
+        packed_all += packed;
         /* the node's actives against the mean node's, capped */
         scale[n] = A1 > x->reg[n] ? packed / (A1 - x->reg[n]) : 1;
         t[n] = sec(x, full_render(x, n) + x->scan * WH + x->pack * packed);
@@ -415,7 +492,7 @@ static void model_direct(mctx *x) {
     const char *states[3] = {"render", "compose", "compose"};
     terms_of(x, mark, 3, names, states);
     x->out->messages = (double)P * (P - 1);
-    x->out->bytes = x->rec * A1 * (P - 1);
+    x->out->bytes = x->rec * packed_all;
     /* its send buffers, and every message for it, which may all arrive
      * (unexpected) before its receives */
     double in_max = 0;
@@ -424,7 +501,7 @@ static void model_direct(mctx *x) {
     x->out->mem_bytes =
         mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes + x->rec * (packed_max + in_max);
 out:
-    free(t), free(sd), free(scale), free(fin), free(area);
+    free(t), free(sd), free(scale), free(fin), free(area), free(b1);
 }
 
 /* ---- binary swap: full frame, log2 P rounds of halving -------------- */
@@ -436,10 +513,8 @@ typedef struct brect {
 /* Sum of tab over a rectangle. */
 static double rect_sum(const mctx *x, brect r) {
     double s = 0;
-    for (int y = r.y0; y < r.y1; y++) {
-        const uint32_t *d = x->st->depth + (size_t)y * x->W;
-        for (int px = r.x0; px < r.x1; px++) s += x->tab[d[px]];
-    }
+    for (int y = r.y0; y < r.y1; y++)
+        for (int px = r.x0; px < r.x1; px++) s += x->tab[depth_at(x, (size_t)y * x->W + px)];
     return s;
 }
 
@@ -462,7 +537,9 @@ static void model_bswap(mctx *x) {
     double *slo = calloc(Pz, sizeof *slo), *shi = calloc(Pz, sizeof *shi);
     int *dst = calloc(Pz, sizeof *dst);
     brect *cur = calloc(Pz, sizeof *cur);
-    if (!t || !m0 || !out || !pre || !arr || !in || !glo || !ghi || !slo || !shi || !dst || !cur)
+    double *ch = calloc(4 * Pz, sizeof *ch);
+    if (!t || !m0 || !out || !pre || !arr || !in || !glo || !ghi || !slo || !shi || !dst || !cur ||
+        !ch)
         goto out;
     for (int n = 0; n < P; n++) t[n] = m0[n] = sec(x, full_render(x, n));
     cur[0] = (brect){0, 0, x->W, x->H};
@@ -479,7 +556,6 @@ static void model_bswap(mctx *x) {
             glo[i] = rect_sum(x, lo), ghi[i] = rect_sum(x, hi);
             slo[i] = glo[i] > 0 ? rect_in_box(x, lo) : 0;
             shi[i] = ghi[i] > 0 ? rect_in_box(x, hi) : 0;
-            bytes += (glo[i] + ghi[i]) * x->rec * (P >> (k + 1));
             cur[i] = lo;
             cur[i + nr] = hi;
         }
@@ -493,7 +569,8 @@ static void model_bswap(mctx *x) {
             if (k == 0 && out[n] > big) big = out[n];
             pre[n] = x->scan * (upper ? slo[i] : shi[i]) + x->pack * out[n];
         }
-        stage(x, t, dst, out, pre, 1, arr, in);
+        stage(x, t, dst, out, pre, arr, in, ch);
+        for (int n = 0; n < P; n++) bytes += out[n] * x->rec;
     }
     double *mark[2] = {m0, t};
     const char *names[2] = {"render", "swap rounds (scan, pack, exchange, merge)"};
@@ -505,7 +582,7 @@ static void model_bswap(mctx *x) {
     x->out->mem_bytes = mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes + 2 * x->rec * big;
 out:
     free(t), free(m0), free(out), free(pre), free(arr), free(in);
-    free(glo), free(ghi), free(slo), free(shi), free(dst), free(cur);
+    free(glo), free(ghi), free(slo), free(shi), free(dst), free(cur), free(ch);
 }
 
 /* ---- DPFS, DPFSL: routed render, buffers, polls, two drains, gsync -- */
@@ -622,8 +699,16 @@ static void model_dpfs(mctx *x) {
             double loads_big = floor(x->big[n] / x->cap);
             double burst_send = sec(x, loads_big * (send_cyc(x, x->cap) + x->msgwait));
             double link = channel_s(x, rowA[n / C] > colB[c] ? rowA[n / C] : colB[c]);
+            double own = wire(x, x->rec * x->cap * fullout, 0, 1); /* its injection */
+            if (own > link) link = own;
             if (link > burst_send) T[n] += link - burst_send;
         }
+        /* every node: its injection and ejection channels carry all it
+         * sends and receives */
+        double inj = wire(x, x->rec * (x->cap * fullout + restout), 0, 1);
+        double ej = wire(x, x->rec * (x->cap * fullin + inrest), 0, 1);
+        if (inj > T[n]) T[n] = inj;
+        if (ej > T[n]) T[n] = ej;
         mean_T += T[n] / P;
         double sends = 0;
         for (int j = 0; j < C; j++)
@@ -768,9 +853,12 @@ int exp_model_eval(const exp_mstats *st, const machine_config *mc, const char *s
     x.geo = calloc(P, sizeof *x.geo), x.frag = calloc(P, sizeof *x.frag);
     x.ntri = calloc(P, sizeof *x.ntri), x.reg = calloc(P, sizeof *x.reg);
     x.big = calloc(P, sizeof *x.big);
+    x.inj = calloc(P, sizeof *x.inj), x.ej = calloc(P, sizeof *x.ej);
+    x.fsmall = calloc(P, sizeof *x.fsmall);
     x.tab = calloc((size_t)st->max_depth + 1, sizeof *x.tab);
     int rc = EXP_MODEL_ERROR;
-    if (!x.geo || !x.frag || !x.ntri || !x.reg || !x.tab || !x.big) {
+    if (!x.geo || !x.frag || !x.ntri || !x.reg || !x.tab || !x.big || !x.inj || !x.ej ||
+        !x.fsmall) {
         snprintf(err, errlen, "out of memory for the model");
         goto done;
     }
@@ -788,5 +876,6 @@ int exp_model_eval(const exp_mstats *st, const machine_config *mc, const char *s
 done:
     rast_regions_free(&x.map);
     free(x.geo), free(x.frag), free(x.ntri), free(x.reg), free(x.tab), free(x.big);
+    free(x.inj), free(x.ej), free(x.fsmall);
     return rc;
 }

@@ -38,8 +38,13 @@ typedef struct exp_mtri {
 typedef struct exp_mstats {
     size_t ntris;
     int width, height;
-    exp_mtri *tri;          /* ntris entries                             */
-    uint32_t *depth;        /* width * height: fragments on each pixel   */
+    exp_mtri *tri;   /* ntris entries                             */
+    uint32_t *depth; /* width * height: fragments on each pixel   */
+    /* width * height: 1 + the index of a big triangle (one that covers at
+     * least EXP_MODEL_BIG_SHARE of the image) with a fragment on the
+     * pixel, 0 for none: its node holds the pixel for sure, which the
+     * expectation of a random deal does not see */
+    uint32_t *big;
     uint64_t fragments;     /* sum of depth                              */
     uint64_t active;        /* pixels with at least one fragment         */
     uint32_t max_depth;     /* the deepest pixel                         */
@@ -51,6 +56,8 @@ typedef struct exp_mstats {
 int exp_mstats_measure(const scene *s, int width, int height, exp_mstats *st, char *err,
                        size_t errlen);
 void exp_mstats_free(exp_mstats *st);
+
+#define EXP_MODEL_BIG_SHARE 0.01 /* of the image's pixels (docs/model.md) */
 
 #define EXP_MODEL_MAX_TERMS 24
 

@@ -16,6 +16,7 @@
 void exp_mstats_free(exp_mstats *st) {
     free(st->tri);
     free(st->depth);
+    free(st->big);
     memset(st, 0, sizeof *st);
 }
 
@@ -65,7 +66,9 @@ int exp_mstats_measure(const scene *s, int width, int height, exp_mstats *st, ch
     rast_pixbuf_init(&buf[1]);
     st->tri = calloc(s->ntris ? s->ntris : 1, sizeof *st->tri);
     st->depth = calloc((size_t)W * st->height, sizeof *st->depth);
-    if (!own || !st->tri || !st->depth) goto out;
+    st->big = calloc((size_t)W * st->height, sizeof *st->big);
+    if (!own || !st->tri || !st->depth || !st->big) goto out;
+    double big_at = EXP_MODEL_BIG_SHARE * W * st->height;
     for (int y = 0; y < st->height; y++) own[y] = 1; /* owner 1: not self */
     if (rast_regions_init(&map, W, st->height, 1, cut, own)) goto out;
     rast_target t = {.frame = NULL, .regions = &map, .self = 0, .bufs = buf};
@@ -76,8 +79,12 @@ int exp_mstats_measure(const scene *s, int width, int height, exp_mstats *st, ch
         buf[1].n = 0;
         if (rast_draw(ctx, &idx, 1, &t, &c)) goto out;
         take_counts(&st->tri[i], &c, &before);
-        for (size_t k = 0; k < buf[1].n; k++)
-            st->depth[(size_t)buf[1].px[k].y * W + buf[1].px[k].x]++;
+        bool big = st->tri[i].frags >= big_at;
+        for (size_t k = 0; k < buf[1].n; k++) {
+            size_t at = (size_t)buf[1].px[k].y * W + buf[1].px[k].x;
+            st->depth[at]++;
+            if (big && !st->big[at]) st->big[at] = (uint32_t)i + 1;
+        }
     }
     depth_totals(st);
     rc = 0;

@@ -30,9 +30,9 @@ typedef struct vscene {
 } vscene;
 static const vscene full_scenes[] = {{"teapot", 0}, {"tree", 0},  {"tetra", 9},
                                      {"mount", 8},  {"balls", 3}, {"gears", 8}};
-static const vscene quick_scenes[] = {{"teapot", 12}, {"mount", 6}};
+static const vscene quick_scenes[] = {{"teapot", 20}, {"tree", 6}};
 static const int full_procs[] = {8, 16, 32, 64, 128, 256, 512};
-static const int quick_procs[] = {8, 64, 512};
+static const int quick_procs[] = {8, 64};
 
 typedef struct vmachine {
     const char *label, *file, *set_key, *set_value;
@@ -235,7 +235,7 @@ static void print_dat(FILE *f, void *arg) {
             int idx = 0;
             for (int k = 0; k < comp_scheme_count(); k++)
                 if (!strcmp(comp_scheme_name(k), v->scheme[v->fastest])) idx = k;
-            fprintf(f, "%d %d %d %s %s\n", (int)lround(log2(v->procs)), v->si, idx,
+            fprintf(f, "%d %d %d %s%s\n", (int)lround(log2(v->procs)), v->si, idx,
                     v->scheme[v->fastest], v->auto_ok ? "" : "*");
         }
         fprintf(f, "\n\n");
@@ -264,8 +264,7 @@ static void print_gp(FILE *f, void *arg) {
     for (int mi = 0; mi < 3; mi++)
         fprintf(f,
                 "set title '%s'\nplot data index %d using 1:2:3 with points pt 5 ps 7 lc "
-                "palette, '' index %d using 1:2:(sprintf('%%s%%s', stringcolumn(4), "
-                "stringcolumn(5))) with labels tc 'white'\n",
+                "palette, '' index %d using 1:2:4 with labels tc 'white'\n",
                 machines[mi].label, mi, mi);
     fprintf(f, "unset multiplot\nset output\n");
 }
@@ -311,7 +310,7 @@ int exp_model_validate(const char *machine_path, bool quick, int jobs, const cha
     g.scenes = quick ? quick_scenes : full_scenes;
     g.nscenes = quick ? 2 : 6;
     g.procs = quick ? quick_procs : full_procs;
-    g.nprocs = quick ? 3 : 7;
+    g.nprocs = quick ? 2 : 7;
     int rc = -2;
     if (load_machines(&g, machine_path, err, errlen) || load_scenes(&g, err, errlen) ||
         build(&g, err, errlen))
