@@ -168,13 +168,15 @@ static void node_sums(mctx *x, int deal) {
     }
     x->fbar = (double)st->fragments / x->P;
     for (int n = 0; n < x->P; n++) x->fbar_small += x->fsmall[n] / x->P;
+    /* by depth: the pixels of each depth, then E[H_K] once a depth */
     double tested = 0, written = 0, q = 1.0 / x->P;
-    for (size_t p = 0; p < (size_t)st->width * st->height; p++) {
-        uint32_t d = st->depth[p];
-        if (!d) continue;
-        tested += d * q;
-        written += harmonic_binomial(d, q);
-    }
+    for (uint32_t d = 0; d <= st->max_depth; d++) x->tab[d] = 0;
+    for (size_t p = 0; p < (size_t)st->width * st->height; p++) x->tab[st->depth[p]] += 1;
+    for (uint32_t d = 1; d <= st->max_depth; d++)
+        if (x->tab[d] > 0) {
+            tested += x->tab[d] * d * q;
+            written += x->tab[d] * harmonic_binomial(d, q);
+        }
     x->wratio = tested > 0 ? written / tested : 1;
 }
 
@@ -537,10 +539,20 @@ static void model_bswap(mctx *x) {
     double *slo = calloc(Pz, sizeof *slo), *shi = calloc(Pz, sizeof *shi);
     int *dst = calloc(Pz, sizeof *dst);
     brect *cur = calloc(Pz, sizeof *cur);
-    double *ch = calloc(4 * Pz, sizeof *ch);
+    double *ch = calloc(4 * Pz, sizeof *ch), *bigout = calloc(Pz, sizeof *bigout);
+    /* the pixels of big triangles, and the rectangle of the round each is in */
+    size_t nbig = 0, npix = (size_t)x->W * x->H;
+    for (size_t p = 0; p < npix; p++) nbig += x->st->big[p] != 0;
+    size_t *bpix = calloc(nbig ? nbig : 1, sizeof *bpix);
+    int *brec = calloc(nbig ? nbig : 1, sizeof *brec),
+        *bnode = calloc(nbig ? nbig : 1, sizeof *bnode);
+    brect *blo = calloc(Pz, sizeof *blo), *bhi = calloc(Pz, sizeof *bhi);
     if (!t || !m0 || !out || !pre || !arr || !in || !glo || !ghi || !slo || !shi || !dst || !cur ||
-        !ch)
+        !ch || !bigout || !bpix || !brec || !blo || !bhi || !bnode)
         goto out;
+    nbig = 0;
+    for (size_t p = 0; p < npix; p++)
+        if (x->st->big[p]) bnode[nbig] = node_of(x, x->st->big[p] - 1), bpix[nbig++] = p;
     for (int n = 0; n < P; n++) t[n] = m0[n] = sec(x, full_render(x, n));
     cur[0] = (brect){0, 0, x->W, x->H};
     double bytes = 0, big = 0;
@@ -556,8 +568,21 @@ static void model_bswap(mctx *x) {
             glo[i] = rect_sum(x, lo), ghi[i] = rect_sum(x, hi);
             slo[i] = glo[i] > 0 ? rect_in_box(x, lo) : 0;
             shi[i] = ghi[i] > 0 ? rect_in_box(x, hi) : 0;
-            cur[i] = lo;
-            cur[i + nr] = hi;
+            cur[i] = blo[i] = lo;
+            cur[i + nr] = bhi[i] = hi;
+        }
+        /* a big triangle's pixel is held for sure by the one node of its
+         * node's group (the ranks that share its bits k and up) whose low
+         * bits name the pixel's rectangle; it gives it away when the pixel
+         * is in the half it does not keep */
+        memset(bigout, 0, Pz * sizeof *bigout);
+        for (size_t q = 0; q < nbig; q++) {
+            size_t p = bpix[q];
+            int i = brec[q], px = (int)(p % (size_t)x->W), py = (int)(p / (size_t)x->W);
+            bool in_hi = px >= bhi[i].x0 && px < bhi[i].x1 && py >= bhi[i].y0 && py < bhi[i].y1;
+            int b = bnode[q], h = ((b >> k) << k) | i;
+            if (((h >> k) & 1) != in_hi) bigout[h] += 1 - x->tab[depth_at(x, p)];
+            brec[q] = i + (in_hi ? nr : 0);
         }
         for (int n = 0; n < P; n++) {
             int i = n & (nr - 1);
@@ -566,8 +591,10 @@ static void model_bswap(mctx *x) {
             out[n] = upper ? glo[i] : ghi[i];
             /* round 0: the node's own pixels, which grow with its fragments */
             if (k == 0) out[n] = node_act(x, n, out[n], WH / 2);
+            out[n] += bigout[n];
             if (k == 0 && out[n] > big) big = out[n];
-            pre[n] = x->scan * (upper ? slo[i] : shi[i]) + x->pack * out[n];
+            double box = upper ? rect_in_box(x, blo[i]) : rect_in_box(x, bhi[i]);
+            pre[n] = x->scan * (out[n] > 0 ? box : 0) + x->pack * out[n];
         }
         stage(x, t, dst, out, pre, arr, in, ch);
         for (int n = 0; n < P; n++) bytes += out[n] * x->rec;
@@ -583,6 +610,7 @@ static void model_bswap(mctx *x) {
 out:
     free(t), free(m0), free(out), free(pre), free(arr), free(in);
     free(glo), free(ghi), free(slo), free(shi), free(dst), free(cur), free(ch);
+    free(bigout), free(bpix), free(brec), free(blo), free(bhi), free(bnode);
 }
 
 /* ---- DPFS, DPFSL: routed render, buffers, polls, two drains, gsync -- */
