@@ -450,8 +450,9 @@ static void model_direct(mctx *x) {
     double *t = calloc(Pz, sizeof *t), *sd = calloc(Pz, sizeof *sd);
     double *scale = calloc(Pz, sizeof *scale), *fin = calloc(Pz, sizeof *fin);
     double *area = calloc(Pz, sizeof *area), packed_max = 0, packed_all = 0;
-    double *b1 = calloc(Pz * Pz, sizeof *b1); /* big triangles, as in DPF */
-    if (!t || !sd || !scale || !fin || !area || !b1) goto out;
+    double *b1 = calloc(Pz * Pz, sizeof *b1);      /* big triangles, as in DPF */
+    double *out_all = calloc(Pz, sizeof *out_all); /* records each node sends */
+    if (!t || !sd || !scale || !fin || !area || !b1 || !out_all) goto out;
     region_areas(x, area);
     tab_active(x, 1);
     region_sums(x);
@@ -464,6 +465,7 @@ static void model_direct(mctx *x) {
             if (d != n) packed += node_act(x, n, x->reg[d], area[d]) + b1[(size_t)n * P + d];
         if (packed > packed_max) packed_max = packed;
         packed_all += packed;
+        out_all[n] = packed;
         /* the node's actives against the mean node's, capped */
         scale[n] = A1 > x->reg[n] ? packed / (A1 - x->reg[n]) : 1;
         t[n] = sec(x, full_render(x, n) + x->scan * WH + x->pack * packed);
@@ -473,6 +475,26 @@ static void model_direct(mctx *x) {
     /* every message crosses the mesh: the busiest channel bounds when the
      * last one can arrive */
     double net = start + channel_s(x, mesh_load(x, scale, x->reg));
+    /* and step by step: at step j every node sends to rank + j, a
+     * permutation whose busiest channel the step's worms cross in turn
+     * (a node's next worm waits for its injection channel) */
+    double steps = start, *ch = calloc((size_t)P * 4, sizeof *ch);
+    if (ch) {
+        double hb = (double)x->mc->net.header_bytes;
+        for (int j = 1; j < P; j++) {
+            memset(ch, 0, (size_t)P * 4 * sizeof *ch);
+            double most = 0;
+            for (int n = 0; n < P; n++) {
+                int d = (n + j) % P;
+                route(x, n, d, scale[n] * x->reg[d] * x->rec + hb, ch, true);
+            }
+            for (int i = 0; i < P * 4; i++)
+                if (ch[i] > most) most = ch[i];
+            steps += channel_s(x, most);
+        }
+        free(ch);
+    }
+    if (steps > net) net = steps;
     for (int n = 0; n < P; n++) {
         /* the last message for n: from the sender that reaches n last in
          * its order rank + 1, rank + 2, ... */
@@ -480,7 +502,11 @@ static void model_direct(mctx *x) {
         for (int s = 0; s < P; s++) {
             if (s == n) continue;
             int j = (n - s + P) % P;
-            double a = t[s] + (sd[s] - t[s]) * j / (P - 1) +
+            /* the sender's sends go at the pace of its software or of its
+             * injection channel, whichever is slower */
+            double pace = sd[s] - t[s], inj = wire(x, x->rec * out_all[s], 0, 1);
+            if (inj > pace) pace = inj;
+            double a = t[s] + pace * j / (P - 1) +
                        wire(x, scale[s] * x->reg[n] * x->rec, hops(x, s, n), 1);
             if (a > last) last = a;
         }
@@ -488,6 +514,9 @@ static void model_direct(mctx *x) {
         double each = sec(x, recv_cyc(x, x->reg[n]) + x->msgwait);
         double all = sd[n] + (P - 1) * each, tail = last + each;
         fin[n] = all > tail ? all : tail;
+        /* and its own sends have all left (its msgwaits) */
+        double gone = t[n] + wire(x, x->rec * out_all[n], 0, 1);
+        if (gone > fin[n]) fin[n] = gone;
     }
     double *mark[3] = {t, sd, fin};
     const char *names[3] = {"render, scan, pack", "P - 1 sends", "P - 1 receives, merges"};
@@ -503,7 +532,7 @@ static void model_direct(mctx *x) {
     x->out->mem_bytes =
         mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes + x->rec * (packed_max + in_max);
 out:
-    free(t), free(sd), free(scale), free(fin), free(area), free(b1);
+    free(t), free(sd), free(scale), free(fin), free(area), free(b1), free(out_all);
 }
 
 /* ---- binary swap: full frame, log2 P rounds of halving -------------- */
