@@ -21,7 +21,7 @@ int cmd_sweep(int argc, char **argv) {
     int jobs = 2;
     exp_sweep_dist d = {.so = &so};
     const cli_opt own[] = {
-        {"--schemes", "a,b", "the schemes, in the order of the results (NAME+rle: with --rle)",
+        {"--schemes", "a,b", "the schemes in order (auto: the model's choice; NAME+rle: with --rle)",
          CLI_TEXT, &schemes, 0, 0},
         {"--procs", "P1,P2", "the processor counts", CLI_TEXT, &procs, 0, 0},
         {"--set-sweep", "KEY=V1,V2", "one machine key over values, each set as --set does",
