@@ -53,6 +53,45 @@ run_block() {   # command-text out-file -> status
     fi
 }
 
+# Commands that run in one process (net traffic, net exchange, run) are
+# run ahead, two at a time on the host's two cores, into the cache that
+# run_block reads; the rest (sweeps, table2, calibrate) have workers of
+# their own and run in turn as the docs are read.
+prerun() {
+    local -a specs=()
+    local doc line spec cmd key words file
+    for doc in README.md docs/*.md; do
+        [ -f "$doc" ] || continue
+        while IFS= read -r spec; do specs+=("$spec"); done < <(
+            grep -o '<!-- \(begin\|quote\): deltasim [^>]*-->' "$doc" |
+                sed 's/^<!-- [a-z]*: //; s/ -->$//')
+    done
+    declare -A seen=()
+    local running=0
+    for spec in "${specs[@]}"; do
+        cmd=${spec%%" | "*}
+        words=${cmd#deltasim }
+        case $words in "net traffic "* | "net exchange "* | "run "*) ;; *) continue ;; esac
+        key=$(printf '%s' "$cmd" | md5sum | cut -c1-16)
+        [ -n "${seen[$key]:-}" ] && continue
+        seen[$key]=1
+        file="$TMP/block-$key.out"
+        words=${words//@OUT@/$file}
+        (
+            # shellcheck disable=SC2086   # the command's words, as the doc writes them
+            if [[ "$cmd" == *@OUT@* ]]; then "$DS" $words >/dev/null 2>"$file.err"
+            else "$DS" $words >"$file" 2>"$file.err"; fi && touch "$file.ok"
+        ) &
+        running=$((running + 1))
+        if [ "$running" -ge 2 ]; then wait -n; running=$((running - 1)); fi
+    done
+    wait
+    for key in "${!seen[@]}"; do
+        [ -f "$TMP/block-$key.out.ok" ] && cache[$key]="$TMP/block-$key.out"
+    done
+}
+prerun
+
 # The line with every quote in it checked (and, updating, rewritten);
 # one result line a quote. Args: the line, the doc, the quote counter's
 # name.
