@@ -74,6 +74,18 @@ typedef struct channel {
     net_channel_stats st;
 } channel;
 
+/* The idle-network time of a transfer depends on its hops and bytes
+ * alone: net_send remembers the last few in a direct-mapped table of this
+ * many entries (a power of two), since most of a frame's transfers repeat
+ * a handful of sizes (empty last messages, full buffers). */
+#define IDLE_MEMO 1024
+
+typedef struct idle_memo {
+    int hops; /* -1: empty */
+    uint64_t bytes;
+    sim_time done;
+} idle_memo;
+
 /* One-packet flows come from a pool per route length up to this. */
 #define POOLED_LENS 128
 
@@ -91,6 +103,7 @@ struct net {
     pool flows[POOLED_LENS]; /* one-packet flows by route length (size 0:
                                 not used yet) */
     flow *heap_flows;        /* the others in flight, to free at the end */
+    idle_memo idle[IDLE_MEMO];
 };
 
 static void process_grants(net *n);
@@ -115,6 +128,7 @@ net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) 
         return NULL;
     }
     for (size_t i = 0; i < nch * (size_t)n->lanes_per; i++) n->lanes[i].pending = -1;
+    for (int i = 0; i < IDLE_MEMO; i++) n->idle[i].hops = -1;
     return n;
 }
 
@@ -561,6 +575,19 @@ sim_time net_idle_time(const net *n, int hops, uint64_t bytes, sim_time *injecte
     return done;
 }
 
+/* net_idle_time(n, hops, bytes, NULL), from the table when it was asked
+ * before (the same figure: the closed form is a pure function of these). */
+static sim_time idle_time_memo(net *n, int hops, uint64_t bytes) {
+    uint64_t h = (bytes * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)hops * 0xC2B2AE3D27D4EB4Full);
+    idle_memo *e = &n->idle[(h >> 32) & (IDLE_MEMO - 1)];
+    if (e->hops != hops || e->bytes != bytes) {
+        e->hops = hops;
+        e->bytes = bytes;
+        e->done = net_idle_time(n, hops, bytes, NULL);
+    }
+    return e->done;
+}
+
 /* Split the transfer into worms and queue them at the injection channel. */
 void net_send(net *n, net_transfer *t) {
     int hops = mesh_hops(&n->m, t->src, t->dst);
@@ -580,7 +607,7 @@ void net_send(net *n, net_transfer *t) {
     t->start = sim_now(n->eng);
     t->hops = hops;
     t->packets = count;
-    t->ideal_ps = net_idle_time(n, hops, t->bytes, NULL);
+    t->ideal_ps = idle_time_memo(n, hops, t->bytes);
     t->wire_bytes = t->bytes + (uint64_t)count * n->cfg.net.header_bytes;
     t->injected_at = t->delivered_at = 0;
     n->tot.transfers++;
