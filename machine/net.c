@@ -49,7 +49,12 @@ struct flow {
     sim_time injected_max, delivered_max;
     int to_inject, to_deliver; /* worms whose tail has not yet ...  */
     int len;                   /* channels in the route: hops + 2           */
-    int *route;
+    /* the XY route, worked out per step (route_at) rather than stored:
+     * its channels are src's injection, |dc| hops along the row, |dr|
+     * along the column, dst's ejection */
+    int src, dst, ncol;     /* ncol = |dc|                               */
+    int col_step, row_step; /* +1 or -1 (rank steps: +-1, +-cols)      */
+    mesh_port col_port, row_port;
     worm *worms;
     flow *heap_prev, *heap_next; /* malloc()ed flows in flight       */
 };
@@ -86,8 +91,9 @@ typedef struct idle_memo {
     sim_time done;
 } idle_memo;
 
-/* One-packet flows come from a pool per route length up to this. */
-#define POOLED_LENS 128
+/* One-packet flows come from a pool per route length up to this: every
+ * route of a 128 x 128 mesh (at most 254 hops, 256 channels). */
+#define POOLED_LENS 260
 
 struct net {
     sim_engine *eng;
@@ -107,6 +113,15 @@ struct net {
 };
 
 static void process_grants(net *n);
+
+/* The id of channel k of f's route (what mesh_route lists). */
+static inline int route_at(const flow *f, int k) {
+    if (k == 0) return mesh_channel(f->src, MESH_INJECT);
+    if (k == f->len - 1) return mesh_channel(f->dst, MESH_EJECT);
+    int h = k - 1;
+    if (h < f->ncol) return mesh_channel(f->src + h * f->col_step, f->col_port);
+    return mesh_channel(f->dst - (f->len - 2 - h) * f->row_step, f->row_port);
+}
 
 /* Build the channel table for the partition. */
 net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) {
@@ -187,7 +202,7 @@ static void take(net *n, channel *c, int v, worm *w, sim_time at) {
  * first (the lowest at a tie), else the channel's FIFO. A lane is only
  * ever free while the FIFO is empty (a release hands it to the head). */
 static void request(net *n, worm *w) {
-    channel *c = &n->ch[w->f->route[w->k]];
+    channel *c = &n->ch[route_at(w->f, w->k)];
     w->req_at = sim_now(n->eng);
     if (!c->wait_head) {
         const lane *ls = &n->lanes[(size_t)(c - n->ch) * (size_t)n->lanes_per];
@@ -223,12 +238,11 @@ static void ev_injected(sim_engine *eng, void *arg, uint64_t data) {
 }
 
 /* Bytes of a flow of `len` channels and `count` worms: the flow, the
- * route, the worms, then per worm its grants, window and lanes. */
+ * worms, then per worm its grants, window and lanes. */
 static size_t flow_bytes(int len, int count) {
     size_t per_worm = sizeof(worm) + (size_t)len * (sizeof(sim_time) + sizeof(int) + 1);
     per_worm = (per_worm + 7) & ~(size_t)7;
-    size_t route = ((size_t)len * sizeof(int) + 7) & ~(size_t)7;
-    return sizeof(flow) + route + (size_t)count * per_worm;
+    return sizeof(flow) + (size_t)count * per_worm;
 }
 
 /* A flow of `len` channels and `count` worms: a one-packet flow from the
@@ -255,8 +269,6 @@ static flow *take_flow(net *n, int len, int count) {
 /* Lay a taken flow's parts out in its block. */
 static void carve_flow(flow *f, int len, int count) {
     char *p = (char *)(f + 1);
-    f->route = (int *)p;
-    p += ((size_t)len * sizeof(int) + 7) & ~(size_t)7;
     size_t per_worm = sizeof(worm) + (size_t)len * (sizeof(sim_time) + sizeof(int) + 1);
     per_worm = (per_worm + 7) & ~(size_t)7;
     f->worms = (worm *)p;
@@ -320,8 +332,8 @@ static void free_lane(net *n, channel *c, lane *l, int v, sim_time at) {
  * when that one leaves). */
 static void crossed(net *n, worm *w, int j, sim_time at) {
     flow *f = w->f;
-    channel *c = &n->ch[f->route[j]];
-    lane *l = lane_of(n, f->route[j], w->lane[j]);
+    channel *c = &n->ch[route_at(f, j)];
+    lane *l = lane_of(n, route_at(f, j), w->lane[j]);
     assert(l->holder == w);
     c->st.bytes += w->wire;
     c->st.worms++;
@@ -346,7 +358,7 @@ static void crossed(net *n, worm *w, int j, sim_time at) {
  * may go on. */
 static void drained(net *n, worm *w, int j, sim_time at) {
     flow *f = w->f;
-    lane *l = lane_of(n, f->route[j], w->lane[j]);
+    lane *l = lane_of(n, route_at(f, j), w->lane[j]);
     assert(l->drainer == w);
     l->drain_at = at;
     worm *g = l->follower;
@@ -363,7 +375,7 @@ static void drained(net *n, worm *w, int j, sim_time at) {
         sim_time p = l->pending > at + g->f->flit_ps ? l->pending : at + g->f->flit_ps;
         p += n->cfg.net.lane_reuse_ps;
         l->pending = -1;
-        free_lane(n, &n->ch[f->route[j]], l, w->lane[j], p);
+        free_lane(n, &n->ch[route_at(f, j)], l, w->lane[j], p);
     }
 }
 
@@ -376,7 +388,7 @@ static void release(net *n, worm *w, int j) {
     sim_time t;
     if (j == f->len - 1) {
         /* the node takes a flit a cycle: after the worm before */
-        channel *ej = &n->ch[f->route[j]];
+        channel *ej = &n->ch[route_at(f, j)];
         t = w->grant[j] + w->stream;
         if (w->last_rel + f->flit_ps > t) t = w->last_rel + f->flit_ps;
         if (ej->link_free_at + w->stream > t) t = ej->link_free_at + w->stream;
@@ -387,7 +399,7 @@ static void release(net *n, worm *w, int j) {
         if (j >= 0 && w->last_rel + step_delay(n, f->len, j) > t)
             t = w->last_rel + step_delay(n, f->len, j);
         /* worms sharing a physical channel cross it one after the other */
-        const channel *next = &n->ch[f->route[j + 1]];
+        const channel *next = &n->ch[route_at(f, j + 1)];
         if (next->link_free_at + w->stream - f->flit_ps > t)
             t = next->link_free_at + w->stream - f->flit_ps;
     }
@@ -438,7 +450,7 @@ static void process_grants(net *n) {
         int k = w->k;
         advance(n, w, k);
         if (k == f->len - 1) continue;
-        const lane *l = lane_of(n, f->route[k], w->lane[k]);
+        const lane *l = lane_of(n, route_at(f, k), w->lane[k]);
         w->k++;
         if (l->drainer != w) { /* behind another tail: drained() goes on */
             w->behind = true;
@@ -446,8 +458,17 @@ static void process_grants(net *n) {
         }
         sim_time q = w->grant_at + step_delay(n, f->len, k);
         if (l->drain_at + f->flit_ps > q && l->drain_at > 0) q = l->drain_at + f->flit_ps;
-        if (q == sim_now(n->eng)) request(n, w);
-        else sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)w);
+        if (q == sim_now(n->eng)) {
+            request(n, w);
+        } else {
+            /* what the step will read, fetched now: by then dozens of
+             * events have run, too few to evict it, while on a large
+             * mesh the channel has long left the cache (a hint only) */
+            int next = route_at(f, w->k);
+            __builtin_prefetch(&n->ch[next], 1);
+            __builtin_prefetch(lane_of(n, next, 0), 1);
+            sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)w);
+        }
     }
     n->granting = false;
 }
@@ -602,7 +623,15 @@ void net_send(net *n, net_transfer *t) {
     f->buffer_ps = machine_stream_ps(n->cfg.net.flit_bytes * n->cfg.net.buffer_flits, f->stream_bw);
     f->injected_max = f->delivered_max = 0;
     f->to_inject = f->to_deliver = count;
-    mesh_route(&n->m, t->src, t->dst, f->route, len);
+    int dc = mesh_col(&n->m, t->dst) - mesh_col(&n->m, t->src);
+    int dr = mesh_row(&n->m, t->dst) - mesh_row(&n->m, t->src);
+    f->src = t->src;
+    f->dst = t->dst;
+    f->ncol = dc < 0 ? -dc : dc;
+    f->col_step = dc < 0 ? -1 : 1;
+    f->col_port = dc < 0 ? MESH_WEST : MESH_EAST;
+    f->row_step = dr < 0 ? -n->m.cols : n->m.cols;
+    f->row_port = dr < 0 ? MESH_NORTH : MESH_SOUTH;
 
     t->start = sim_now(n->eng);
     t->hops = hops;

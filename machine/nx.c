@@ -41,20 +41,23 @@ struct nx_msg {
 
 enum { REQ_FREE = 0, REQ_SEND, REQ_RECV };
 
+/* The small fields first and together: 64 bytes, not 80 (a large mesh's
+ * nodes hold hundreds of thousands of these at once). */
 struct nx_req {
     int kind;
+    int from; /* -1 any                                 */
+    int peer; /* for reports: destination of a send     */
     bool done;
     bool take;
     bool sys;
     long type;
-    int from; /* -1 any                                 */
     void *buf;
     size_t maxbytes;
-    int peer; /* for reports: destination of a send     */
     uint64_t sim_bytes;
     nx_msg *msg;  /* receive: the matched message           */
     nx_req *next; /* in the posted list                     */
 };
+_Static_assert(sizeof(nx_req) <= 64, "nx_req grew past 64 bytes");
 
 /* A polling node touches its descriptor on every turn, and with hundreds
  * of nodes taking turns the descriptor is cold each time: what a turn uses
