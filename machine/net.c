@@ -34,7 +34,11 @@ struct worm {
     int window;        /* nmax: further channels whose buffers it may fill */
     bool behind;       /* its header waits behind another's tail    */
     int dq_head, dq_tail;
-    /* per route index, in the flow's block: */
+    unsigned mask; /* the rings below hold route index k at k & mask */
+    /* per route index, in the flow's block, as rings: a worm only ever
+     * uses the indices from the oldest channel it has not released
+     * (at least k - 2 - window) to k, so a ring of window + 3 entries or
+     * more (or of the route's length) holds them all: */
     sim_time *grant;     /* G_k, when the header took route[k]        */
     int *dq;             /* window maximum: indices, values decreasing */
     unsigned char *lane; /* lane held on route[k]                   */
@@ -49,6 +53,7 @@ struct flow {
     sim_time injected_max, delivered_max;
     int to_inject, to_deliver; /* worms whose tail has not yet ...  */
     int len;                   /* channels in the route: hops + 2           */
+    int ring;                  /* entries of each worm's rings (a power of 2) */
     /* the XY route, worked out per step (route_at) rather than stored:
      * its channels are src's injection, |dc| hops along the row, |dr|
      * along the column, dst's ejection */
@@ -91,9 +96,9 @@ typedef struct idle_memo {
     sim_time done;
 } idle_memo;
 
-/* One-packet flows come from a pool per route length up to this: every
- * route of a 128 x 128 mesh (at most 254 hops, 256 channels). */
-#define POOLED_LENS 260
+/* One-packet flows come from a pool per ring size up to 2^(this - 1)
+ * entries: any route of a 128 x 128 mesh (256 channels). */
+#define POOLED_RINGS 10
 
 struct net {
     sim_engine *eng;
@@ -106,9 +111,9 @@ struct net {
     bool granting;
     net_totals tot;
     uint64_t in_flight;
-    pool flows[POOLED_LENS]; /* one-packet flows by route length (size 0:
-                                not used yet) */
-    flow *heap_flows;        /* the others in flight, to free at the end */
+    pool flows[POOLED_RINGS]; /* one-packet flows by log2 of the ring (size
+                                 0: not used yet) */
+    flow *heap_flows;         /* the others in flight, to free at the end */
     idle_memo idle[IDLE_MEMO];
 };
 
@@ -156,8 +161,8 @@ void net_destroy(net *n) {
         n->heap_flows = f->heap_next;
         free(f);
     }
-    for (int len = 0; len < POOLED_LENS; len++)
-        if (n->flows[len].size) pool_free(&n->flows[len]);
+    for (int r = 0; r < POOLED_RINGS; r++)
+        if (n->flows[r].size) pool_free(&n->flows[r]);
     free(n->lanes);
     free(n->ch);
     free(n);
@@ -194,7 +199,7 @@ static void take(net *n, channel *c, int v, worm *w, sim_time at) {
     else l->follower = w;
     c->st.wait_ps += at - w->req_at;
     w->grant_at = at;
-    w->lane[w->k] = (unsigned char)v;
+    w->lane[(unsigned)w->k & w->mask] = (unsigned char)v;
     queue_grant(n, w);
 }
 
@@ -237,24 +242,37 @@ static void ev_injected(sim_engine *eng, void *arg, uint64_t data) {
     if (t->injected) t->injected(t, t->injected_at);
 }
 
-/* Bytes of a flow of `len` channels and `count` worms: the flow, the
- * worms, then per worm its grants, window and lanes. */
-static size_t flow_bytes(int len, int count) {
-    size_t per_worm = sizeof(worm) + (size_t)len * (sizeof(sim_time) + sizeof(int) + 1);
-    per_worm = (per_worm + 7) & ~(size_t)7;
-    return sizeof(flow) + (size_t)count * per_worm;
+/* Bytes of one worm's part of a flow with rings of `ring` entries. */
+static size_t worm_bytes(int ring) {
+    size_t per_worm = sizeof(worm) + (size_t)ring * (sizeof(sim_time) + sizeof(int) + 1);
+    return (per_worm + 7) & ~(size_t)7;
 }
 
-/* A flow of `len` channels and `count` worms: a one-packet flow from the
- * pool of its length (a run sends tens of thousands, few at once), any
- * other from malloc. Exits when out of host memory. */
-static flow *take_flow(net *n, int len, int count) {
+/* Bytes of a flow of `count` worms with rings of `ring` entries: the
+ * flow, the worms, then per worm its grants, window and lanes. */
+static size_t flow_bytes(int ring, int count) {
+    return sizeof(flow) + (size_t)count * worm_bytes(ring);
+}
+
+/* log2 of a ring's entries, when it is a pooled size, else -1. */
+static int ring_pool(int ring, int count) {
+    if (count != 1) return -1;
+    int r = __builtin_ctz((unsigned)ring);
+    return r < POOLED_RINGS ? r : -1;
+}
+
+/* A flow of `len` channels and `count` worms with rings of `ring`
+ * entries: a one-packet flow from the pool of its ring size (a run sends
+ * hundreds of thousands, far fewer at once), any other from malloc.
+ * Exits when out of host memory. */
+static flow *take_flow(net *n, int len, int ring, int count) {
     flow *f;
-    if (count == 1 && len < POOLED_LENS) {
-        if (!n->flows[len].size) pool_init(&n->flows[len], flow_bytes(len, 1));
-        f = pool_take(&n->flows[len]);
+    int r = ring_pool(ring, count);
+    if (r >= 0) {
+        if (!n->flows[r].size) pool_init(&n->flows[r], flow_bytes(ring, 1));
+        f = pool_take(&n->flows[r]);
     } else {
-        f = malloc(flow_bytes(len, count));
+        f = malloc(flow_bytes(ring, count));
         if (f) {
             f->heap_prev = NULL;
             f->heap_next = n->heap_flows;
@@ -267,10 +285,9 @@ static flow *take_flow(net *n, int len, int count) {
 }
 
 /* Lay a taken flow's parts out in its block. */
-static void carve_flow(flow *f, int len, int count) {
+static void carve_flow(flow *f, int ring, int count) {
     char *p = (char *)(f + 1);
-    size_t per_worm = sizeof(worm) + (size_t)len * (sizeof(sim_time) + sizeof(int) + 1);
-    per_worm = (per_worm + 7) & ~(size_t)7;
+    size_t per_worm = worm_bytes(ring);
     f->worms = (worm *)p;
     char *arrays = p + (size_t)count * sizeof(worm);
     size_t arrays_each = per_worm - sizeof(worm);
@@ -278,15 +295,16 @@ static void carve_flow(flow *f, int len, int count) {
         worm *w = &f->worms[i];
         char *a = arrays + (size_t)i * arrays_each;
         w->grant = (sim_time *)a;
-        w->dq = (int *)(a + (size_t)len * sizeof(sim_time));
-        w->lane = (unsigned char *)(w->dq + len);
+        w->dq = (int *)(a + (size_t)ring * sizeof(sim_time));
+        w->lane = (unsigned char *)(w->dq + ring);
     }
 }
 
 /* Give a finished flow back (to its pool, or to malloc). */
 static void release_flow(net *n, flow *f) {
-    if (f->t->packets == 1 && f->len < POOLED_LENS) {
-        pool_give(&n->flows[f->len], f);
+    int r = ring_pool(f->ring, f->t->packets);
+    if (r >= 0) {
+        pool_give(&n->flows[r], f);
         return;
     }
     if (f->heap_prev) f->heap_prev->heap_next = f->heap_next;
@@ -310,8 +328,9 @@ static void ev_delivered(sim_engine *eng, void *arg, uint64_t data) {
  * j's buffer that the grants of channels j+1 .. j+1+window allow (net.h),
  * from the maximum of G_m - m * buffer at the front of the deque. */
 static sim_time window_term(const flow *f, const worm *w, int j) {
-    int m = w->dq[w->dq_head];
-    return w->grant[m] - (sim_time)(m - j - 1) * f->buffer_ps + w->stream - f->flit_ps;
+    int m = w->dq[(unsigned)w->dq_head & w->mask];
+    return w->grant[(unsigned)m & w->mask] - (sim_time)(m - j - 1) * f->buffer_ps + w->stream -
+           f->flit_ps;
 }
 
 /* Lane l of channel c is free from `at`: it passes to the FIFO's head. */
@@ -333,7 +352,7 @@ static void free_lane(net *n, channel *c, lane *l, int v, sim_time at) {
 static void crossed(net *n, worm *w, int j, sim_time at) {
     flow *f = w->f;
     channel *c = &n->ch[route_at(f, j)];
-    lane *l = lane_of(n, route_at(f, j), w->lane[j]);
+    lane *l = lane_of(n, route_at(f, j), w->lane[(unsigned)j & w->mask]);
     assert(l->holder == w);
     c->st.bytes += w->wire;
     c->st.worms++;
@@ -343,7 +362,7 @@ static void crossed(net *n, worm *w, int j, sim_time at) {
     } else {
         if (l->drain_at + f->flit_ps > at) at = l->drain_at + f->flit_ps;
         at += n->cfg.net.lane_reuse_ps;
-        free_lane(n, c, l, w->lane[j], at);
+        free_lane(n, c, l, w->lane[(unsigned)j & w->mask], at);
     }
     if (j == 0) {
         if (at > f->injected_max) f->injected_max = at;
@@ -358,7 +377,7 @@ static void crossed(net *n, worm *w, int j, sim_time at) {
  * may go on. */
 static void drained(net *n, worm *w, int j, sim_time at) {
     flow *f = w->f;
-    lane *l = lane_of(n, route_at(f, j), w->lane[j]);
+    lane *l = lane_of(n, route_at(f, j), w->lane[(unsigned)j & w->mask]);
     assert(l->drainer == w);
     l->drain_at = at;
     worm *g = l->follower;
@@ -375,7 +394,7 @@ static void drained(net *n, worm *w, int j, sim_time at) {
         sim_time p = l->pending > at + g->f->flit_ps ? l->pending : at + g->f->flit_ps;
         p += n->cfg.net.lane_reuse_ps;
         l->pending = -1;
-        free_lane(n, &n->ch[route_at(f, j)], l, w->lane[j], p);
+        free_lane(n, &n->ch[route_at(f, j)], l, w->lane[(unsigned)j & w->mask], p);
     }
 }
 
@@ -389,12 +408,12 @@ static void release(net *n, worm *w, int j) {
     if (j == f->len - 1) {
         /* the node takes a flit a cycle: after the worm before */
         channel *ej = &n->ch[route_at(f, j)];
-        t = w->grant[j] + w->stream;
+        t = w->grant[(unsigned)j & w->mask] + w->stream;
         if (w->last_rel + f->flit_ps > t) t = w->last_rel + f->flit_ps;
         if (ej->link_free_at + w->stream > t) t = ej->link_free_at + w->stream;
         ej->link_free_at = t;
     } else {
-        while (w->dq[w->dq_head] < j + 1) w->dq_head++;
+        while (w->dq[(unsigned)w->dq_head & w->mask] < j + 1) w->dq_head++;
         t = window_term(f, w, j);
         if (j >= 0 && w->last_rel + step_delay(n, f->len, j) > t)
             t = w->last_rel + step_delay(n, f->len, j);
@@ -415,12 +434,15 @@ static void release(net *n, worm *w, int j) {
  * ejection channel). w->released - 1 is the next j of T_j. */
 static void advance(net *n, worm *w, int m) {
     flow *f = w->f;
-    w->grant[m] = w->grant_at;
+    unsigned mask = w->mask;
+    w->grant[(unsigned)m & mask] = w->grant_at;
     sim_time v = w->grant_at - (sim_time)m * f->buffer_ps;
-    while (w->dq_tail > w->dq_head &&
-           w->grant[w->dq[w->dq_tail - 1]] - (sim_time)w->dq[w->dq_tail - 1] * f->buffer_ps <= v)
+    while (w->dq_tail > w->dq_head) {
+        int last = w->dq[(unsigned)(w->dq_tail - 1) & mask];
+        if (w->grant[(unsigned)last & mask] - (sim_time)last * f->buffer_ps > v) break;
         w->dq_tail--;
-    w->dq[w->dq_tail++] = m;
+    }
+    w->dq[(unsigned)w->dq_tail++ & mask] = m;
     if (m < f->len - 1) {
         if (m - 1 - w->window >= w->released - 1) release(n, w, w->released - 1);
         return;
@@ -450,7 +472,7 @@ static void process_grants(net *n) {
         int k = w->k;
         advance(n, w, k);
         if (k == f->len - 1) continue;
-        const lane *l = lane_of(n, route_at(f, k), w->lane[k]);
+        const lane *l = lane_of(n, route_at(f, k), w->lane[(unsigned)k & w->mask]);
         w->k++;
         if (l->drainer != w) { /* behind another tail: drained() goes on */
             w->behind = true;
@@ -614,10 +636,19 @@ void net_send(net *n, net_transfer *t) {
     int hops = mesh_hops(&n->m, t->src, t->dst);
     int len = hops + 2;
     int count = packet_count(n, t->bytes);
-    flow *f = take_flow(n, len, count);
-    carve_flow(f, len, count);
+    /* the rings: window + 3 entries for the largest packet (the first),
+     * one more to spare, never more than the route's channels */
+    int64_t need =
+        (int64_t)worm_window(n, packet_payload(n, t->bytes, 0, count) + n->cfg.net.header_bytes) +
+        4;
+    if (need > len) need = len;
+    int ring = 1;
+    while (ring < need) ring *= 2;
+    flow *f = take_flow(n, len, ring, count);
+    carve_flow(f, ring, count);
     f->t = t;
     f->len = len;
+    f->ring = ring;
     f->stream_bw = bottleneck(n, hops);
     f->flit_ps = machine_stream_ps(n->cfg.net.flit_bytes, f->stream_bw);
     f->buffer_ps = machine_stream_ps(n->cfg.net.flit_bytes * n->cfg.net.buffer_flits, f->stream_bw);
@@ -652,6 +683,7 @@ void net_send(net *n, net_transfer *t) {
         w->grant = grant;
         w->dq = dq;
         w->lane = lanes;
+        w->mask = (unsigned)ring - 1;
         w->f = f;
         w->wire = packet_payload(n, t->bytes, i, count) + n->cfg.net.header_bytes;
         w->stream = machine_stream_ps(w->wire, f->stream_bw);
