@@ -489,6 +489,15 @@ static void process_grants(net *n) {
             int next = route_at(f, w->k);
             __builtin_prefetch(&n->ch[next], 1);
             __builtin_prefetch(lane_of(n, next, 0), 1);
+            /* and the channels whose release that grant will work out
+             * (advance: j = w->k - 1 - window, and j + 1) */
+            int j = w->k - 1 - w->window;
+            if (j >= w->released - 1 && j + 1 < f->len) {
+                int after = route_at(f, j + 1);
+                __builtin_prefetch(&n->ch[after], 1);
+                __builtin_prefetch(lane_of(n, after, 0), 1);
+                if (j >= 0) __builtin_prefetch(lane_of(n, route_at(f, j), 0), 1);
+            }
             sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)w);
         }
     }
