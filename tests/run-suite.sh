@@ -46,23 +46,47 @@ announce() {   # what
     echo "== [$stage/$stages, $((SECONDS - started)) s] $1"
 }
 
-run_scripts() {   # label glob...
-    local label=$1; shift
-    local f
+# The scripts run two at a time (most of them start one deltasim after
+# another, so a second core would idle), the longest first; each one's
+# output is held until it ends, then printed whole, so nothing interleaves.
+run_scripts() {   # script...
+    local f logs=() names=() pids=() i running=0
+    wait_one() {   # the next script to end: its status, then its output
+        local done_pid j rc
+        wait -n -p done_pid; rc=$?
+        for j in "${!pids[@]}"; do
+            [ "${pids[$j]}" = "$done_pid" ] || continue
+            [ "$rc" -eq 0 ] || echo "FAIL ${names[$j]} exited non-zero" >>"$RESULTS"
+            cat "${logs[$j]}"
+            echo "-- ${names[$j]}: done at $((SECONDS - started)) s"
+            rm -f "${logs[$j]}"
+            unset "pids[$j]" "logs[$j]" "names[$j]"
+        done
+    }
     for f in "$@"; do
         [ -f "$f" ] || continue
-        announce "$label: $f"
-        bash "$f" || echo "FAIL $f exited non-zero" >>"$RESULTS"
+        announce "$f"
+        i=${#names[@]}
+        while [ -n "${names[$i]:-}" ]; do i=$((i + 1)); done
+        names[$i]=$f
+        logs[$i]=$(mktemp)
+        bash "$f" >"${logs[$i]}" 2>&1 &
+        pids[$i]=$!
+        running=$((running + 1))
+        if [ "$running" -ge 2 ]; then wait_one; running=$((running - 1)); fi
     done
+    while [ "$running" -gt 0 ]; do wait_one; running=$((running - 1)); done
 }
 
 if [ "${1:-}" != "--cli-only" ]; then
     run_unit "unit" "${1:?unit test binary}"
     [ -n "${2:-}" ] && run_unit "unit (asan+ubsan, ucontext)" "$2"
 fi
-run_scripts "cli" tests/cli/test_*.sh
-run_scripts "hostile" tests/hostile/test_*.sh
-[ -x tests/golden/check.sh ] && run_scripts "golden" tests/golden/check.sh
+scripts=(tests/cli/test_docs.sh)
+for f in tests/cli/test_*.sh tests/hostile/test_*.sh tests/golden/check.sh; do
+    [ "$f" = tests/cli/test_docs.sh ] || scripts+=("$f")
+done
+run_scripts "${scripts[@]}"
 
 echo "== done in $((SECONDS - started)) s"
 p=$(grep -c '^ok ' "$RESULTS"); f=$(grep -c '^FAIL ' "$RESULTS")
