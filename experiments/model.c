@@ -25,7 +25,17 @@ typedef struct mctx {
     double walk, fetch, vert, clip, light, spec, setup, span, test, write, append, clear, scan,
         pack, merge, handle, poll;
     double send_ov, send_b, recv_ov, recv_b, probe, msgwait, gsync;
-    double rec; /* bytes a pixel record */
+    double rec; /* bytes a pixel record in node memory */
+    /* --rle: bytes a run header and a pixel of a run, cycles to encode and
+     * decode a run and a pixel, runs a record of the messages at hand
+     * (rho, set by the scheme: set_rho); what one record costs on the wire
+     * (wrec) and encoded (encr) and decoded (decr) */
+    bool rle;
+    double rle_rb, rle_pb, rle_er, rle_ep, rle_dr, rle_dp, rho, wrec, encr, decr;
+    double tpack, tbytes; /* hybrid: cycles a triangle packed, bytes a triangle */
+    bool hyb;             /* hybrid: tables read without the sort-middle fragments */
+    double *rast_in;      /* hybrid: per node, cycles of the sent triangles it rasterizes */
+    double *tsent;        /* hybrid: P x C, triangles node n sends column c */
     rast_regions map;
     double *geo, *frag, *ntri; /* per node: geometry cycles, fragments, triangles */
     double *big;               /* per node: the fragments of its largest triangle */
@@ -34,10 +44,11 @@ typedef struct mctx {
     double *tab;               /* max_depth + 1 entries, scratch                 */
     double *inj, *ej;          /* per node: when its injection / ejection channel is free */
     int deal;
-    double *fsmall;    /* per node: fragments of its triangles that are not big */
-    double fbar_small; /* their mean                                           */
-    bool small;        /* tab is read at the depth without big fragments       */
-    double *reg;       /* P entries, scratch                             */
+    double *fsmall;          /* per node: fragments of its triangles that are not big */
+    double fbar_small;       /* their mean                                           */
+    bool small;              /* tab is read at the depth without big fragments       */
+    double *reg;             /* P entries, scratch                             */
+    const comp_options *opt; /* the scheme's options (NULL: defaults) */
     exp_model *out;
 } mctx;
 
@@ -62,6 +73,18 @@ static int hops(const mctx *x, int a, int b) {
     return abs(a / x->C - b / x->C) + abs(a % x->C - b % x->C);
 }
 
+/* Bytes a second a mesh channel carries (net.h): its bandwidth, lowered
+ * to a buffer a router delay when a channel's buffer does not cover the
+ * hop (a flit enters a buffer only once the one a buffer ahead left). */
+static double link_bw(const mctx *x) {
+    const machine_config *mc = x->mc;
+    double bw = (double)mc->net.channel_bandwidth;
+    double buf = (double)mc->net.buffer_flits * (double)mc->net.flit_bytes;
+    double rd = (double)mc->net.router_delay_ps * 1e-12;
+    if (buf > 0 && rd > 0 && buf / bw < rd) bw = buf / rd;
+    return bw;
+}
+
 /* Seconds a message of `bytes` payload takes on the wire across h hops
  * when `load` messages share its busiest channel (net.h: the header pays
  * router_delay a hop, the body streams at the path's bottleneck, worms of
@@ -70,27 +93,73 @@ static double wire(const mctx *x, double bytes, int h, double load) {
     const machine_config *mc = x->mc;
     double worms = mc->net.packet_bytes ? ceil(bytes / (double)mc->net.packet_bytes) : 1;
     if (worms < 1) worms = 1;
-    double bw = (double)mc->net.channel_bandwidth;
+    double bw = h > 0 ? link_bw(x) : (double)mc->net.channel_bandwidth;
     if ((double)mc->net.injection_bandwidth < bw) bw = (double)mc->net.injection_bandwidth;
     if ((double)mc->net.ejection_bandwidth < bw) bw = (double)mc->net.ejection_bandwidth;
     double w = bytes + worms * (double)mc->net.header_bytes;
-    return (double)h * (double)mc->net.router_delay_ps * 1e-12 + (load < 1 ? 1 : load) * w / bw;
+    /* on an idle network: an interface delay at each end, a router delay
+     * a hop, the worms streaming at the bottleneck (h = 0: a node's own
+     * channel's streaming alone) */
+    double lat = h > 0 ? 2.0 * (double)mc->net.interface_delay_ps : 0;
+    return (lat + (double)h * (double)mc->net.router_delay_ps) * 1e-12 +
+           (load < 1 ? 1 : load) * w / bw;
 }
 
 /* Cycles of sending n records (the loop's handling and NX's software). */
 static double send_cyc(const mctx *x, double n) {
-    return x->handle + x->send_ov + x->send_b * n * x->rec;
+    return x->handle + x->send_ov + x->send_b * n * x->wrec + x->encr * n;
 }
 
 /* Cycles of receiving n records and merging them. */
 static double recv_cyc(const mctx *x, double n) {
-    return x->handle + x->recv_ov + x->recv_b * n * x->rec + x->merge * n;
+    return x->handle + x->recv_ov + x->recv_b * n * x->wrec + x->merge * n + x->decr * n;
+}
+
+/* Messages whose records come rho runs a record (--rle; without it the
+ * records' own bytes): what a record costs on the wire and to encode and
+ * decode. */
+static void set_rho(mctx *x, double rho) {
+    x->rho = rho;
+    x->wrec = x->rle ? rho * x->rle_rb + x->rle_pb : x->rec;
+    x->encr = x->rle ? rho * x->rle_er + x->rle_ep : 0;
+    x->decr = x->rle ? rho * x->rle_dr + x->rle_dp : 0;
 }
 
 /* The depth tab is read at for pixel p: without its big triangle's
  * fragment when the table is of actives (tab_active). */
 static inline uint32_t depth_at(const mctx *x, size_t p) {
+    if (x->hyb) return x->st->depth[p] - x->st->smid[p]; /* big ones are sent too */
     return x->st->depth[p] - (x->small && x->st->big[p] ? 1 : 0);
+}
+
+/* Runs a record of the active pixels a group of g nodes out of P holds
+ * (--rle): a pixel starts a run when it is held and its left neighbour is
+ * not. Each fragment is dealt at random, but the s fragments a pixel
+ * shares with its left neighbour are one triangle's, so both are empty
+ * with chance (1 - g/P)^(d + dl - s), and a run starts with chance
+ * (1 - g/P)^dl - (1 - g/P)^(d + dl - s). */
+static double rle_rho(const mctx *x, double g) {
+    if (!x->rle) return 0;
+    const exp_mstats *st = x->st;
+    uint32_t md = st->max_depth;
+    double *pw = malloc((2 * (size_t)md + 1) * sizeof *pw), q = 1.0 - g / x->P, runs = 0, act = 0;
+    if (!pw) return 1;
+    pw[0] = 1;
+    for (size_t d = 1; d <= 2 * (size_t)md; d++) pw[d] = pw[d - 1] * q;
+    for (int y = 0; y < st->height; y++) {
+        uint32_t dl = 0;
+        for (int px = 0; px < st->width; px++) {
+            size_t p = (size_t)y * st->width + px;
+            uint32_t d = depth_at(x, p), s = px ? st->adj[p] : 0;
+            if (s > d) s = d;
+            if (s > dl) s = dl;
+            act += 1 - pw[d];
+            runs += pw[dl] - pw[d + dl - s];
+            dl = d;
+        }
+    }
+    free(pw);
+    return act > 0 ? runs / act : 1;
 }
 
 /* tab[d] = 1 - (1 - g/P)^d: the chance that one of g nodes out of P holds
@@ -252,6 +321,9 @@ static double route(const mctx *x, int s, int d, double b, double *ch, bool add)
     return most;
 }
 
+static void stage_x(mctx *x, double *t, const int *dst, const double *out, const double *pre,
+                    const double *xb, const double *xrecv, double *arr, double *in, double *ch);
+
 /* One stage of pairwise sends (node n sends out[n] records to dst[n], a
  * permutation, with isend, then crecv's the message meant for it, merges
  * it and msgwait's its send): t[n] goes from the stage's start to its end
@@ -264,17 +336,28 @@ static double route(const mctx *x, int s, int d, double b, double *ch, bool add)
  * channels while they stream). arr, in: P scratch entries; ch: 4 P. */
 static void stage(mctx *x, double *t, const int *dst, const double *out, const double *pre,
                   double *arr, double *in, double *ch) {
-    double hb = (double)x->mc->net.header_bytes, bw = (double)x->mc->net.channel_bandwidth;
+    stage_x(x, t, dst, out, pre, NULL, NULL, arr, in, ch);
+}
+
+/* stage with a second message beside each pixel message (the hybrid's
+ * triangles, whose sender's software is in pre): xb[n] more bytes on node
+ * n's wire and xrecv[n] more cycles for node n once it has received (each
+ * NULL: none). */
+static void stage_x(mctx *x, double *t, const int *dst, const double *out, const double *pre,
+                    const double *xb, const double *xrecv, double *arr, double *in, double *ch) {
+    double hb = (double)x->mc->net.header_bytes, bw = link_bw(x);
     memset(ch, 0, (size_t)x->P * 4 * sizeof *ch);
-    for (int n = 0; n < x->P; n++) route(x, n, dst[n], out[n] * x->rec + hb, ch, true);
+    for (int n = 0; n < x->P; n++)
+        route(x, n, dst[n], out[n] * x->wrec + hb + (xb ? xb[n] + hb : 0), ch, true);
     for (int n = 0; n < x->P; n++) {
+        double b = out[n] * x->wrec + (xb ? xb[n] : 0);
         double sd = t[n] + sec(x, (pre ? pre[n] : 0) + send_cyc(x, out[n]));
-        double w = wire(x, out[n] * x->rec, hops(x, n, dst[n]), 1);
+        double w = wire(x, b, hops(x, n, dst[n]), 1);
         double shared = route(x, n, dst[n], 0, ch, false) / bw;
         /* the sender's injection and the receiver's ejection channel take
          * one worm at a time, also across stages: a message streams after
          * the last one that used either */
-        double stream = wire(x, out[n] * x->rec, 0, 1);
+        double stream = wire(x, b, 0, 1);
         double start = sd > x->inj[n] ? sd : x->inj[n], a = start + (w > shared ? w : shared);
         if (x->ej[dst[n]] + stream > a) a = x->ej[dst[n]] + stream;
         x->ej[dst[n]] = x->inj[n] = a;
@@ -283,7 +366,8 @@ static void stage(mctx *x, double *t, const int *dst, const double *out, const d
         t[n] = sd; /* for now: its send done */
     }
     for (int n = 0; n < x->P; n++) {
-        double got = (arr[n] > t[n] ? arr[n] : t[n]) + sec(x, recv_cyc(x, in[n]));
+        double got = (arr[n] > t[n] ? arr[n] : t[n]) + sec(x, recv_cyc(x, in[n])) +
+                     (xrecv ? sec(x, xrecv[n]) : 0);
         double sent = x->inj[n]; /* its own message's tail has left */
         t[n] = (got > sent ? got : sent) + sec(x, x->msgwait);
     }
@@ -308,9 +392,7 @@ static double line_load(int k, const double *amt) {
 }
 
 /* Seconds the busiest channel needs for `bytes`. */
-static double channel_s(const mctx *x, double bytes) {
-    return bytes / (double)x->mc->net.channel_bandwidth;
-}
+static double channel_s(const mctx *x, double bytes) { return bytes / link_bw(x); }
 
 /* The critical node's terms from per-node times at the end of each step:
  * mark[s][n] for steps s = 0 .. ns-1, the node that ends last. */
@@ -328,9 +410,12 @@ static void terms_of(mctx *x, double **mark, int ns, const char *const *names,
 
 /* ---- DPF, DPFL: full frame, scan, two phases of (k - 1) exchanges ---- */
 
-/* DPF and DPFL (the map tells them apart). */
+/* DPF and DPFL (the map tells them apart); with x->hyb the hybrid, whose
+ * sort-middle triangles (x->tsent, x->rast_in) leave its first phase's
+ * pixels and go as messages of their own beside them. */
 static void model_dpf(mctx *x) {
     int R = x->R, C = x->C, P = x->P;
+    bool hyb = x->hyb;
     double WH = (double)x->W * x->H;
     size_t Pz = (size_t)P;
     double *a1 = calloc(Pz, sizeof *a1), *ag = calloc(Pz, sizeof *ag);
@@ -350,12 +435,15 @@ static void model_dpf(mctx *x) {
         goto out;
     tab_active(x, 1);
     region_sums(x);
-    big_sums(x, 1, b1);
+    if (!hyb) big_sums(x, 1, b1); /* the hybrid sends big triangles */
     memcpy(a1, x->reg, Pz * sizeof *a1);
+    /* a strip after phase 1 holds its row's fragments, sent ones too */
+    x->hyb = false;
     tab_active(x, C);
     region_sums(x);
     big_sums(x, C, bR);
     memcpy(ag, x->reg, Pz * sizeof *ag);
+    x->hyb = hyb;
     for (int n = 0; n < P; n++)
         for (int k = 0; k < P; k++) s1[(size_t)n * C + k % C] += b1[(size_t)n * P + k];
     region_areas(x, area);
@@ -373,19 +461,41 @@ static void model_dpf(mctx *x) {
             if (j != n % C) packed += node_act(x, n, col1[j], colarea[j]) + s1[(size_t)n * C + j];
         if (packed > packed_max) packed_max = packed;
         t[n] = sec(x, full_render(x, n) + x->scan * WH + x->pack * packed);
+        if (hyb) { /* its triangles for other strips packed, its own drawn */
+            double sent = 0;
+            for (int j = 0; j < C; j++)
+                if (j != n % C) sent += x->tsent[(size_t)n * C + j];
+            t[n] += sec(x, x->tpack * sent + x->rast_in[(size_t)n * C + n % C]);
+        }
     }
     memcpy(m0, t, Pz * sizeof *t);
     /* phase 1, stage j: column c sends to (c + j) mod C of its row */
-    double sent = 0; /* records, all stages */
+    double sent = 0; /* bytes, all stages */
+    tab_active(x, 1);
+    set_rho(x, rle_rho(x, 1));
+    double *xb = hyb ? calloc(Pz, sizeof *xb) : NULL, *xr = hyb ? calloc(Pz, sizeof *xr) : NULL;
+    if (hyb && (!xb || !xr)) {
+        free(xb), free(xr);
+        goto out;
+    }
     for (int j = 1; j < C; j++) {
         for (int n = 0; n < P; n++) {
             int to = (n % C + j) % C;
             dst[n] = n - n % C + to;
             out[n] = node_act(x, n, col1[to], colarea[to]) + s1[(size_t)n * C + to];
+            if (!hyb) continue;
+            /* the triangle message before the pixels; its receiver takes
+             * it after them and rasterizes what it carries */
+            xb[n] = x->tsent[(size_t)n * C + to] * x->tbytes;
+            pre[n] = x->handle + x->send_ov + x->send_b * xb[n];
+            xr[dst[n]] = x->handle + x->recv_ov + x->recv_b * xb[n] + x->msgwait +
+                         x->rast_in[(size_t)n * C + to];
+            sent += xb[n];
         }
-        stage(x, t, dst, out, NULL, arr, in, ch);
-        for (int n = 0; n < P; n++) sent += out[n];
+        stage_x(x, t, dst, out, hyb ? pre : NULL, xb, xr, arr, in, ch);
+        for (int n = 0; n < P; n++) sent += out[n] * x->wrec;
     }
+    free(xb), free(xr);
     memcpy(m1, t, Pz * sizeof *t);
     /* the merged strip scanned and packed by final row, then phase 2 */
     for (int n = 0; n < P; n++) {
@@ -397,6 +507,9 @@ static void model_dpf(mctx *x) {
         t[n] += sec(x, x->scan * colarea[n % C] + x->pack * pk);
         m2[n] = t[n];
     }
+    x->hyb = false;
+    tab_active(x, C);
+    set_rho(x, rle_rho(x, C));
     for (int j = 1; j < R; j++) {
         for (int n = 0; n < P; n++) {
             int to = (n / C + j) % R;
@@ -404,20 +517,74 @@ static void model_dpf(mctx *x) {
             out[n] = ag[dst[n]] + bR[(size_t)(n / C) * P + dst[n]];
         }
         stage(x, t, dst, out, NULL, arr, in, ch);
-        for (int n = 0; n < P; n++) sent += out[n];
+        for (int n = 0; n < P; n++) sent += out[n] * x->wrec;
     }
     double *mark[4] = {m0, m1, m2, t};
     const char *names[4] = {"render, scan, pack", "phase 1: exchanges along the row",
                             "scan strip, pack", "phase 2: exchanges along the column"};
     const char *states[4] = {"render", "compose", "render", "compose"};
     terms_of(x, mark, 4, names, states);
-    x->out->messages = (double)P * ((C - 1) + (R - 1));
-    x->out->bytes = x->rec * sent;
+    x->out->messages = (double)P * ((C - 1) * (hyb ? 2 : 1) + (R - 1));
+    x->out->bytes = sent;
     x->out->mem_bytes = mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes +
                         x->rec * (packed_max + (C - 1) * A1 / C);
 out:
     free(a1), free(ag), free(area), free(t), free(m0), free(m1), free(m2);
     free(out), free(pre), free(arr), free(in), free(dst), free(ch), free(b1), free(bR), free(s1);
+}
+
+/* The column strip (of phase 1) that pixel (px, y) of the final map is in. */
+static int strip_of(const mctx *x, int px, int y) {
+    const rast_regions *m = &x->map;
+    int lo = 0, hi = m->ncols - 1;
+    while (lo < hi) { /* the cell with xcut[j] <= px < xcut[j + 1] */
+        int mid = (lo + hi + 1) / 2;
+        if (m->xcut[mid] <= px) lo = mid;
+        else hi = mid - 1;
+    }
+    return m->owner[(size_t)y * m->ncols + lo] % x->C;
+}
+
+/* The hybrid (hybrid.c): a triangle whose screen box holds at least
+ * --hybrid-box pixels and that has fragments is sent to the strips of its
+ * row that its fragments reach (those at its x range's ends and middle on
+ * its middle fragment's row), each of which sets it up and draws its
+ * share of the spans and fragments; its node keeps only the geometry.
+ * The rest is DPF's. */
+static void model_hybrid(mctx *x) {
+    const exp_mstats *st = x->st;
+    int C = x->C, P = x->P;
+    double big_at = EXP_MODEL_BIG_SHARE * st->width * st->height;
+    x->tsent = calloc((size_t)P * C, sizeof *x->tsent);
+    x->rast_in = calloc((size_t)P * C, sizeof *x->rast_in);
+    if (!x->tsent || !x->rast_in) goto out;
+    for (size_t i = 0; i < st->ntris; i++) {
+        const exp_mtri *t = &st->tri[i];
+        if (t->box < st->hybrid_box || !t->frags) continue;
+        int n = node_of(x, (uint32_t)i), cs[3], nc = 0;
+        int xs[3] = {t->x0, (t->x0 + t->x1 - 1) / 2, t->x1 - 1};
+        for (int k = 0; k < 3; k++) {
+            int c = strip_of(x, xs[k], t->y), seen = 0;
+            for (int j = 0; j < nc; j++) seen |= cs[j] == c;
+            if (!seen) cs[nc++] = c;
+        }
+        double draw = x->span * t->spans + t->frags * (x->test + x->write * x->wratio);
+        x->geo[n] -= x->setup * t->setups + x->span * t->spans;
+        x->frag[n] -= t->frags;
+        if (t->frags < big_at) x->fsmall[n] -= t->frags;
+        for (int j = 0; j < nc; j++) {
+            x->tsent[(size_t)n * C + cs[j]] += 1;
+            x->rast_in[(size_t)n * C + cs[j]] += x->setup * t->setups + draw / nc;
+        }
+    }
+    x->fbar_small = 0;
+    for (int n = 0; n < P; n++) x->fbar_small += x->fsmall[n] / P;
+    x->hyb = true;
+    model_dpf(x);
+    x->hyb = false;
+out:
+    free(x->tsent), free(x->rast_in);
+    x->tsent = x->rast_in = NULL;
 }
 
 /* ---- direct send: full frame, P - 1 sends, P - 1 receives ----------- */
@@ -432,7 +599,7 @@ static double mesh_load(const mctx *x, const double *scale, const double *a) {
     for (int s = 0; s < x->P; s++)
         for (int d = 0; d < x->P; d++) {
             if (s == d) continue;
-            double b = scale[s] * a[d] * x->rec;
+            double b = scale[s] * a[d] * x->wrec;
             int r = s / C, c = s % C, rd = d / C, cd = d % C;
             for (; c != cd; c += c < cd ? 1 : -1) ch[((size_t)r * C + c) * 4 + (c < cd)] += b;
             for (; r != rd; r += r < rd ? 1 : -1) ch[((size_t)r * C + c) * 4 + 2 + (r < rd)] += b;
@@ -457,6 +624,7 @@ static void model_direct(mctx *x) {
     tab_active(x, 1);
     region_sums(x);
     big_sums(x, 1, b1);
+    set_rho(x, rle_rho(x, 1));
     double A1 = 0, start = 0;
     for (int k = 0; k < P; k++) A1 += x->reg[k];
     for (int n = 0; n < P; n++) {
@@ -469,7 +637,7 @@ static void model_direct(mctx *x) {
         /* the node's actives against the mean node's, capped */
         scale[n] = A1 > x->reg[n] ? packed / (A1 - x->reg[n]) : 1;
         t[n] = sec(x, full_render(x, n) + x->scan * WH + x->pack * packed);
-        sd[n] = t[n] + sec(x, (P - 1) * send_cyc(x, 0) + x->send_b * x->rec * packed);
+        sd[n] = t[n] + sec(x, (P - 1) * send_cyc(x, 0) + x->send_b * x->wrec * packed);
         start += t[n] / P;
     }
     /* every message crosses the mesh: the busiest channel bounds when the
@@ -486,7 +654,7 @@ static void model_direct(mctx *x) {
             double most = 0;
             for (int n = 0; n < P; n++) {
                 int d = (n + j) % P;
-                route(x, n, d, scale[n] * x->reg[d] * x->rec + hb, ch, true);
+                route(x, n, d, scale[n] * x->reg[d] * x->wrec + hb, ch, true);
             }
             for (int i = 0; i < P * 4; i++)
                 if (ch[i] > most) most = ch[i];
@@ -504,10 +672,10 @@ static void model_direct(mctx *x) {
             int j = (n - s + P) % P;
             /* the sender's sends go at the pace of its software or of its
              * injection channel, whichever is slower */
-            double pace = sd[s] - t[s], inj = wire(x, x->rec * out_all[s], 0, 1);
+            double pace = sd[s] - t[s], inj = wire(x, x->wrec * out_all[s], 0, 1);
             if (inj > pace) pace = inj;
             double a = t[s] + pace * j / (P - 1) +
-                       wire(x, scale[s] * x->reg[n] * x->rec, hops(x, s, n), 1);
+                       wire(x, scale[s] * x->reg[n] * x->wrec, hops(x, s, n), 1);
             if (a > last) last = a;
         }
         if (net > last) last = net;
@@ -515,7 +683,7 @@ static void model_direct(mctx *x) {
         double all = sd[n] + (P - 1) * each, tail = last + each;
         fin[n] = all > tail ? all : tail;
         /* and its own sends have all left (its msgwaits) */
-        double gone = t[n] + wire(x, x->rec * out_all[n], 0, 1);
+        double gone = t[n] + wire(x, x->wrec * out_all[n], 0, 1);
         if (gone > fin[n]) fin[n] = gone;
     }
     double *mark[3] = {t, sd, fin};
@@ -523,7 +691,7 @@ static void model_direct(mctx *x) {
     const char *states[3] = {"render", "compose", "compose"};
     terms_of(x, mark, 3, names, states);
     x->out->messages = (double)P * (P - 1);
-    x->out->bytes = x->rec * packed_all;
+    x->out->bytes = x->wrec * packed_all;
     /* its send buffers, and every message for it, which may all arrive
      * (unexpected) before its receives */
     double in_max = 0;
@@ -535,7 +703,7 @@ out:
     free(t), free(sd), free(scale), free(fin), free(area), free(b1), free(out_all);
 }
 
-/* ---- binary swap: full frame, log2 P rounds of halving -------------- */
+/* ---- binary swap's pieces: rectangles of the image -------------------- */
 
 typedef struct brect {
     int x0, y0, x1, y1;
@@ -556,90 +724,381 @@ static double rect_in_box(const mctx *x, brect r) {
     return x1 > x0 && y1 > y0 ? (double)(x1 - x0) * (y1 - y0) : 0;
 }
 
-static void model_bswap(mctx *x) {
-    int P = x->P, L = 0;
-    while ((1 << L) < P) L++;
+/* ---- rounds of group exchanges: radix-k, 2-3 swap ------------------- */
+
+/* One round of exchanges within groups (sparse.c's comp_swap_round):
+ * node n, when act[n], does pre[n] cycles (scan, pack), isends ns[n]
+ * messages in order, the i-th of out[n * K + i] records to
+ * dst[n * K + i], takes the nr[n] messages meant for it in the order
+ * they arrive, merging each, and msgwaits its sends. Channels as in
+ * stage: a message streams no faster than its path's bottleneck, no
+ * sooner than the round's traffic over its busiest channel and behind
+ * the last message that used its sender's injection or its receiver's
+ * ejection channel. ch: 4 P scratch entries. */
+static void round_multi(mctx *x, double *t, int K, const bool *act, const int *ns, const int *dst,
+                        const double *out, const double *pre, double *ch) {
+    int P = x->P;
+    double hb = (double)x->mc->net.header_bytes, bw = link_bw(x);
+    double *arr = calloc((size_t)P * K, sizeof *arr), *rec = calloc((size_t)P * K, sizeof *rec);
+    int *na = calloc((size_t)P, sizeof *na);
+    double *first = calloc((size_t)P, sizeof *first);
+    if (!arr || !rec || !na || !first) goto out;
+    memset(ch, 0, (size_t)P * 4 * sizeof *ch);
+    for (int n = 0; n < P; n++)
+        for (int i = 0; act[n] && i < ns[n]; i++)
+            route(x, n, dst[n * K + i], out[n * K + i] * x->wrec + hb, ch, true);
+    for (int n = 0; n < P; n++)
+        if (act[n]) t[n] += sec(x, pre[n]);
+    /* the i-th sends of every node, then the next ones: as time goes */
+    for (int i = 0; i < K; i++)
+        for (int n = 0; n < P; n++) {
+            if (!act[n] || i >= ns[n]) continue;
+            int d = dst[n * K + i];
+            double o = out[n * K + i];
+            t[n] += sec(x, send_cyc(x, o));
+            double w = wire(x, o * x->wrec, hops(x, n, d), 1);
+            double shared = route(x, n, d, 0, ch, false) / bw, stream = wire(x, o * x->wrec, 0, 1);
+            double start = t[n] > x->inj[n] ? t[n] : x->inj[n], a = start + w;
+            /* the round's traffic over the busiest channel counts once,
+             * from the node's first send */
+            if (i == 0) first[n] = start;
+            if (first[n] + shared > a) a = first[n] + shared;
+            if (x->ej[d] + stream > a) a = x->ej[d] + stream;
+            x->ej[d] = x->inj[n] = a;
+            if (na[d] < K) arr[d * K + na[d]] = a, rec[d * K + na[d]] = o, na[d]++;
+        }
+    for (int n = 0; n < P; n++) {
+        if (!act[n]) continue;
+        /* in order of arrival */
+        double *a = arr + (size_t)n * K, *r = rec + (size_t)n * K;
+        for (int i = 1; i < na[n]; i++)
+            for (int j = i; j > 0 && a[j] < a[j - 1]; j--) {
+                double ta = a[j], tr = r[j];
+                a[j] = a[j - 1], r[j] = r[j - 1], a[j - 1] = ta, r[j - 1] = tr;
+            }
+        double got = t[n];
+        for (int i = 0; i < na[n]; i++) got = (a[i] > got ? a[i] : got) + sec(x, recv_cyc(x, r[i]));
+        t[n] = (got > x->inj[n] ? got : x->inj[n]) + ns[n] * sec(x, x->msgwait);
+    }
+out:
+    free(arr), free(rec), free(na), free(first);
+}
+
+/* Piece j of k of r, cut across its longer side (x on a tie). */
+static brect rect_piece(brect r, int k, int j) {
+    brect p = r;
+    if (r.x1 - r.x0 >= r.y1 - r.y0) {
+        int64_t w = r.x1 - r.x0;
+        p.x0 = r.x0 + (int)(j * w / k), p.x1 = r.x0 + (int)((j + 1) * w / k);
+    } else {
+        int64_t h = r.y1 - r.y0;
+        p.y0 = r.y0 + (int)(j * h / k), p.y1 = r.y0 + (int)((j + 1) * h / k);
+    }
+    return p;
+}
+
+/* Radix-k over the factor vector k[0 .. nk): in round i the rectangle of
+ * the s_i = k_0 ... k_{i-1} nodes that merged so far is cut into k_i
+ * pieces, and each of the group's k_i members sends every other the
+ * expected actives of s_i nodes in that member's piece (node n's own in
+ * round 0), big triangles' pixels held for sure by the member that holds
+ * their node's share. Binary swap's rounds when every k_i is 2. */
+static void model_radixk_k(mctx *x, const int *k, int nk) {
+    int P = x->P, K = 1;
+    for (int i = 0; i < nk; i++) K = k[i] > K ? k[i] : K;
     double WH = (double)x->W * x->H;
-    size_t Pz = (size_t)P;
-    double *t = calloc(Pz, sizeof *t), *m0 = calloc(Pz, sizeof *m0);
-    double *out = calloc(Pz, sizeof *out), *pre = calloc(Pz, sizeof *pre);
-    double *arr = calloc(Pz, sizeof *arr), *in = calloc(Pz, sizeof *in);
-    double *glo = calloc(Pz, sizeof *glo), *ghi = calloc(Pz, sizeof *ghi);
-    double *slo = calloc(Pz, sizeof *slo), *shi = calloc(Pz, sizeof *shi);
-    int *dst = calloc(Pz, sizeof *dst);
-    brect *cur = calloc(Pz, sizeof *cur);
-    double *ch = calloc(4 * Pz, sizeof *ch), *bigout = calloc(Pz, sizeof *bigout);
-    /* the pixels of big triangles, and the rectangle of the round each is in */
+    size_t Pz = (size_t)P, PK = Pz * (size_t)K;
+    double *t = calloc(Pz, sizeof *t), *m0 = calloc(Pz, sizeof *m0), *pre = calloc(Pz, 8);
+    double *out = calloc(PK, sizeof *out), *bigout = calloc(PK, sizeof *bigout);
+    double *psum = calloc(PK, sizeof *psum), *pbox = calloc(PK, sizeof *pbox);
+    double *ch = calloc(4 * Pz, sizeof *ch);
+    int *dst = calloc(PK, sizeof *dst), *ns = calloc(Pz, sizeof *ns);
+    bool *act = calloc(Pz, sizeof *act);
+    brect *cur = calloc(Pz, sizeof *cur), *nxt = calloc(Pz, sizeof *nxt);
     size_t nbig = 0, npix = (size_t)x->W * x->H;
     for (size_t p = 0; p < npix; p++) nbig += x->st->big[p] != 0;
     size_t *bpix = calloc(nbig ? nbig : 1, sizeof *bpix);
-    int *brec = calloc(nbig ? nbig : 1, sizeof *brec),
-        *bnode = calloc(nbig ? nbig : 1, sizeof *bnode);
-    brect *blo = calloc(Pz, sizeof *blo), *bhi = calloc(Pz, sizeof *bhi);
-    if (!t || !m0 || !out || !pre || !arr || !in || !glo || !ghi || !slo || !shi || !dst || !cur ||
-        !ch || !bigout || !bpix || !brec || !blo || !bhi || !bnode)
+    int *brec = calloc(nbig ? nbig : 1, sizeof *brec), *bnode = calloc(nbig ? nbig : 1, 4);
+    if (!t || !m0 || !pre || !out || !bigout || !psum || !pbox || !ch || !dst || !ns || !act ||
+        !cur || !nxt || !bpix || !brec || !bnode)
         goto out;
     nbig = 0;
     for (size_t p = 0; p < npix; p++)
         if (x->st->big[p]) bnode[nbig] = node_of(x, x->st->big[p] - 1), bpix[nbig++] = p;
-    for (int n = 0; n < P; n++) t[n] = m0[n] = sec(x, full_render(x, n));
+    for (int n = 0; n < P; n++) t[n] = m0[n] = sec(x, full_render(x, n)), act[n] = true;
     cur[0] = (brect){0, 0, x->W, x->H};
-    double bytes = 0, big = 0;
-    for (int k = 0; k < L; k++) {
-        /* the 2^k rectangles of round k (by the low k bits of the rank),
-         * each held by nodes that merged 2^k nodes' pixels */
-        tab_active(x, 1 << k);
-        int nr = 1 << k;
-        for (int i = nr - 1; i >= 0; i--) {
-            brect r = cur[i], lo = r, hi = r;
-            if (r.x1 - r.x0 >= r.y1 - r.y0) lo.x1 = hi.x0 = r.x0 + (r.x1 - r.x0) / 2;
-            else lo.y1 = hi.y0 = r.y0 + (r.y1 - r.y0) / 2;
-            glo[i] = rect_sum(x, lo), ghi[i] = rect_sum(x, hi);
-            slo[i] = glo[i] > 0 ? rect_in_box(x, lo) : 0;
-            shi[i] = ghi[i] > 0 ? rect_in_box(x, hi) : 0;
-            cur[i] = blo[i] = lo;
-            cur[i + nr] = bhi[i] = hi;
-        }
-        /* a big triangle's pixel is held for sure by the one node of its
-         * node's group (the ranks that share its bits k and up) whose low
-         * bits name the pixel's rectangle; it gives it away when the pixel
-         * is in the half it does not keep */
-        memset(bigout, 0, Pz * sizeof *bigout);
+    double bytes = 0, big = 0, msgs = 0;
+    for (int i = 0, s = 1; i < nk; s *= k[i], i++) {
+        int ki = k[i];
+        tab_active(x, s);
+        set_rho(x, rle_rho(x, s));
+        for (int r = 0; r < s; r++)
+            for (int j = 0; j < ki; j++) {
+                brect pc = rect_piece(cur[r], ki, j);
+                psum[r * K + j] = rect_sum(x, pc), pbox[r * K + j] = rect_in_box(x, pc);
+                nxt[r + j * s] = pc;
+            }
+        memset(bigout, 0, PK * sizeof *bigout);
         for (size_t q = 0; q < nbig; q++) {
-            size_t p = bpix[q];
-            int i = brec[q], px = (int)(p % (size_t)x->W), py = (int)(p / (size_t)x->W);
-            bool in_hi = px >= bhi[i].x0 && px < bhi[i].x1 && py >= bhi[i].y0 && py < bhi[i].y1;
-            int b = bnode[q], h = ((b >> k) << k) | i;
-            if (((h >> k) & 1) != in_hi) bigout[h] += 1 - x->tab[depth_at(x, p)];
-            brec[q] = i + (in_hi ? nr : 0);
+            int r = brec[q], px = (int)(bpix[q] % (size_t)x->W), py = (int)(bpix[q] / (size_t)x->W);
+            int j = 0;
+            while (j + 1 < ki) {
+                brect pc = nxt[r + j * s];
+                if (px >= pc.x0 && px < pc.x1 && py >= pc.y0 && py < pc.y1) break;
+                j++;
+            }
+            int h = bnode[q] / s * s + r, hd = h / s % ki;
+            if (hd != j) bigout[(size_t)h * K + j] += 1 - x->tab[depth_at(x, bpix[q])];
+            brec[q] = r + j * s;
         }
         for (int n = 0; n < P; n++) {
-            int i = n & (nr - 1);
-            bool upper = (n >> k) & 1; /* keeps hi, gives lo */
-            dst[n] = n ^ (1 << k);
-            out[n] = upper ? glo[i] : ghi[i];
-            /* round 0: the node's own pixels, which grow with its fragments */
-            if (k == 0) out[n] = node_act(x, n, out[n], WH / 2);
-            out[n] += bigout[n];
-            if (k == 0 && out[n] > big) big = out[n];
-            double box = upper ? rect_in_box(x, blo[i]) : rect_in_box(x, bhi[i]);
-            pre[n] = x->scan * (out[n] > 0 ? box : 0) + x->pack * out[n];
+            int r = n % s, self = n / s % ki;
+            double sent = 0;
+            pre[n] = 0, ns[n] = ki - 1;
+            for (int m = 1; m < ki; m++) {
+                int j = (self + m) % ki;
+                double o = psum[r * K + j];
+                if (i == 0) o = node_act(x, n, o, WH / ki);
+                o += bigout[(size_t)n * K + j];
+                dst[n * K + m - 1] = n + (j - self) * s;
+                out[n * K + m - 1] = o;
+                pre[n] += x->scan * (o > 0 ? pbox[r * K + j] : 0) + x->pack * o;
+                sent += o;
+                bytes += o * x->wrec;
+            }
+            if (i == 0 && sent > big) big = sent;
         }
-        stage(x, t, dst, out, pre, arr, in, ch);
-        for (int n = 0; n < P; n++) bytes += out[n] * x->rec;
+        round_multi(x, t, K, act, ns, dst, out, pre, ch);
+        msgs += (double)P * (ki - 1);
+        memcpy(cur, nxt, (size_t)s * ki * sizeof *cur);
     }
     double *mark[2] = {m0, t};
-    const char *names[2] = {"render", "swap rounds (scan, pack, exchange, merge)"};
+    const char *names[2] = {"render", "rounds (scan, pack, k - 1 sends, merges)"};
     const char *states[2] = {"render", "compose"};
     terms_of(x, mark, 2, names, states);
-    x->out->messages = (double)P * L;
+    x->out->messages = msgs;
     x->out->bytes = bytes;
-    /* the first round's buffer to give and the one received */
+    /* the first round's buffers to give and those received */
     x->out->mem_bytes = mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes + 2 * x->rec * big;
 out:
-    free(t), free(m0), free(out), free(pre), free(arr), free(in);
-    free(glo), free(ghi), free(slo), free(shi), free(dst), free(cur), free(ch);
-    free(bigout), free(bpix), free(brec), free(blo), free(bhi), free(bnode);
+    free(t), free(m0), free(pre), free(out), free(bigout), free(psum), free(pbox), free(ch);
+    free(dst), free(ns), free(act), free(cur), free(nxt), free(bpix), free(brec), free(bnode);
+}
+
+/* Radix-k's factors: --k, or the mesh shape's (comp_factors_default). */
+static void model_radixk(mctx *x) {
+    int k[COMP_MAX_FACTORS], nk = x->opt && x->opt->nk ? x->opt->nk : 0;
+    if (nk) memcpy(k, x->opt->k, (size_t)nk * sizeof *k);
+    else nk = comp_factors_default(x->R, x->C, k);
+    model_radixk_k(x, k, nk);
+}
+
+/* Binary swap: radix-k with k = 2 at every one of the log2 P rounds. */
+static void model_bswap(mctx *x) {
+    int k[COMP_MAX_FACTORS], nk = 0;
+    for (int p = 1; p < x->P && nk < COMP_MAX_FACTORS; p *= 2) k[nk++] = 2;
+    model_radixk_k(x, k, nk);
+}
+
+/* One group of 2-3 swap: ranks [a, a + n), its depth, each member's
+ * interval before it composes and its position among the new ones, and
+ * the size of the subgroup each member merged before (1 at a leaf). */
+typedef struct sgroup {
+    int a, n, depth;
+    int64_t *lo, *hi;
+    int *pos, *sub, *ord; /* ord: the member at each new position */
+} sgroup;
+
+/* The groups of 2-3 swap (docs/compose.md, "swap23"), every one. */
+typedef struct splan {
+    sgroup *g;
+    int ng, cap, maxdepth;
+    int64_t N;
+    bool oom;
+} splan;
+
+/* Subgroups of a group of n > 3: 3 when n is an odd multiple of 3. */
+static int s23_parts(int n) { return n % 2 && n % 3 == 0 ? 3 : 2; }
+
+/* Compose group [a, a + n) at depth: its subgroups first, then pos[i] =
+ * member i's new position, in the order of the members' current
+ * intervals (start, then subgroup). */
+static void s23_solve(splan *pl, int a, int n, int depth, int *pos) {
+    int m = n <= 3 ? n : s23_parts(n);
+    int64_t *lo = malloc((size_t)n * sizeof *lo), *hi = malloc((size_t)n * sizeof *hi);
+    int *sub = malloc((size_t)n * sizeof *sub), *pp = malloc((size_t)n * sizeof *pp);
+    int *sg = malloc((size_t)n * sizeof *sg);
+    if (!lo || !hi || !sub || !pp || !sg || pl->ng == pl->cap) {
+        pl->oom = true;
+        free(lo), free(hi), free(sub), free(pp), free(sg);
+        return;
+    }
+    for (int j = 0; j < m; j++) {
+        int b = (int)((int64_t)j * n / m), s = (int)((int64_t)(j + 1) * n / m) - b;
+        if (s == 1) pos[b] = 0;
+        else s23_solve(pl, a + b, s, depth + 1, pos + b);
+        for (int i = b; i < b + s; i++) {
+            lo[i] = (int64_t)pos[i] * pl->N / s, hi[i] = (int64_t)(pos[i] + 1) * pl->N / s;
+            sub[i] = s, sg[i] = j;
+        }
+    }
+    /* the new order: by current start, then subgroup (a stable pick) */
+    for (int i = 0; i < n; i++) {
+        int r = 0;
+        for (int j = 0; j < n; j++)
+            r += lo[j] < lo[i] || (lo[j] == lo[i] && (sg[j] < sg[i] || (sg[j] == sg[i] && j < i)));
+        pp[i] = r;
+    }
+    for (int i = 0; i < n; i++) pos[i] = pp[i], sg[pp[i]] = i;
+    pl->g[pl->ng++] = (sgroup){a, n, depth, lo, hi, pp, sub, sg};
+    if (depth > pl->maxdepth) pl->maxdepth = depth;
+}
+
+/* Sum of tab over positions [lo, hi) of the image (pre: prefix sums). */
+static double span_sum(const double *pre, int64_t lo, int64_t hi) {
+    return hi > lo ? pre[hi] - pre[lo] : 0;
+}
+
+/* The bounding rectangle of positions [lo, hi) inside the active box. */
+static double span_box(const mctx *x, int64_t lo, int64_t hi) {
+    if (hi <= lo) return 0;
+    int y0 = (int)(lo / x->W), y1 = (int)((hi - 1) / x->W) + 1;
+    brect r = {0, y0, x->W, y1};
+    if (y1 == y0 + 1) r.x0 = (int)(lo % x->W), r.x1 = (int)((hi - 1) % x->W) + 1;
+    return rect_in_box(x, r);
+}
+
+#define S23_SIZES 16
+
+/* The index in pref of the prefix sums of the expected actives of g
+ * nodes (tab_active) over the image's positions, made on first use; -1
+ * out of memory or past S23_SIZES sizes. */
+static int s23_table(mctx *x, double **pref, int *size, int *nsize, int g) {
+    for (int i = 0; i < *nsize; i++)
+        if (size[i] == g) return i;
+    size_t npix = (size_t)x->W * x->H;
+    if (*nsize == S23_SIZES || !(pref[*nsize] = malloc((npix + 1) * sizeof **pref))) return -1;
+    double *pr = pref[*nsize];
+    tab_active(x, g);
+    pr[0] = 0;
+    for (size_t p = 0; p < npix; p++) pr[p + 1] = pr[p] + x->tab[depth_at(x, p)];
+    size[*nsize] = g;
+    return (*nsize)++;
+}
+
+/* 2-3 swap: the groups composed depth by depth, deepest first (a group
+ * once its subgroups have). A member sends each member whose new interval
+ * meets its current one the expected actives of its subgroup's nodes in
+ * the overlap (node n's own at a leaf), big triangles' pixels held for
+ * sure by the member whose interval holds them. */
+static void model_swap23(mctx *x) {
+    int P = x->P, K = 1;
+    double WH = (double)x->W * x->H;
+    size_t Pz = (size_t)P, npix = (size_t)x->W * x->H;
+    splan pl = {.cap = P, .N = (int64_t)npix};
+    pl.g = calloc(Pz, sizeof *pl.g);
+    int *pos = calloc(Pz, sizeof *pos), *gof = calloc(Pz, sizeof *gof);
+    if (!pl.g || !pos || !gof) goto out0;
+    if (P > 1) s23_solve(&pl, 0, P, 0, pos);
+    if (pl.oom) goto out0;
+    for (int i = 0; i < pl.ng; i++) K = pl.g[i].n > K ? pl.g[i].n : K;
+    size_t PK = Pz * (size_t)K;
+    double *t = calloc(Pz, sizeof *t), *m0 = calloc(Pz, sizeof *m0), *pre = calloc(Pz, 8);
+    double *out = calloc(PK, sizeof *out), *ch = calloc(4 * Pz, sizeof *ch);
+    double *bigadd = calloc(PK, sizeof *bigadd);
+    double *pref[S23_SIZES] = {0};
+    int size[S23_SIZES], nsize = 0;
+    int *dst = calloc(PK, sizeof *dst), *ns = calloc(Pz, sizeof *ns);
+    bool *act = calloc(Pz, sizeof *act);
+    size_t nbig = 0;
+    for (size_t p = 0; p < npix; p++) nbig += x->st->big[p] != 0;
+    size_t *bpix = calloc(nbig ? nbig : 1, sizeof *bpix);
+    int *hold = calloc(nbig ? nbig : 1, sizeof *hold);
+    if (!t || !m0 || !pre || !out || !ch || !bigadd || !dst || !ns || !act || !bpix || !hold)
+        goto out;
+    nbig = 0;
+    for (size_t p = 0; p < npix; p++)
+        if (x->st->big[p]) hold[nbig] = node_of(x, x->st->big[p] - 1), bpix[nbig++] = p;
+    for (int n = 0; n < P; n++) t[n] = m0[n] = sec(x, full_render(x, n));
+    double bytes = 0, big = 0, msgs = 0;
+    for (int d = pl.maxdepth; d >= 0; d--) {
+        memset(act, 0, Pz * sizeof *act);
+        memset(ns, 0, Pz * sizeof *ns);
+        memset(bigadd, 0, PK * sizeof *bigadd);
+        /* the level's groups, and the tables of its subgroups' sizes */
+        int most = 1;
+        for (int gi = 0; gi < pl.ng; gi++) {
+            const sgroup *g = &pl.g[gi];
+            if (g->depth != d) continue;
+            for (int i = 0; i < g->n; i++) {
+                act[g->a + i] = true, gof[g->a + i] = gi;
+                if (g->sub[i] > most) most = g->sub[i];
+                if (s23_table(x, pref, size, &nsize, g->sub[i]) < 0) goto out;
+            }
+        }
+        tab_active(x, most);
+        set_rho(x, rle_rho(x, most));
+        /* big pixels change hands: to the member whose new interval holds
+         * the pixel, from the one that held it */
+        for (size_t q = 0; q < nbig; q++) {
+            int n = hold[q];
+            if (!act[n]) continue;
+            const sgroup *g = &pl.g[gof[n]];
+            int64_t p = (int64_t)bpix[q];
+            int tp = (int)(p * g->n / pl.N);
+            while (tp > 0 && (int64_t)tp * pl.N / g->n > p) tp--;
+            while (tp + 1 < g->n && (int64_t)(tp + 1) * pl.N / g->n <= p) tp++;
+            int j = g->ord[tp], i = n - g->a;
+            const double *pr = pref[s23_table(x, pref, size, &nsize, g->sub[i])];
+            if (j != i) bigadd[(size_t)n * K + j] += 1 - (pr[p + 1] - pr[p]);
+            hold[q] = g->a + j;
+        }
+        for (int gi = 0; gi < pl.ng; gi++) {
+            const sgroup *g = &pl.g[gi];
+            if (g->depth != d) continue;
+            for (int i = 0; i < g->n; i++) {
+                int n = g->a + i;
+                const double *pr = pref[s23_table(x, pref, size, &nsize, g->sub[i])];
+                int64_t clo = g->lo[i], chi = g->hi[i];
+                double sent = 0;
+                pre[n] = 0;
+                for (int m = 1; m < g->n; m++) {
+                    int j = (i + m) % g->n;
+                    int64_t nlo = (int64_t)g->pos[j] * pl.N / g->n;
+                    int64_t nhi = (int64_t)(g->pos[j] + 1) * pl.N / g->n;
+                    int64_t olo = clo > nlo ? clo : nlo, ohi = chi < nhi ? chi : nhi;
+                    if (!(clo < chi && nlo < nhi && olo < ohi)) continue;
+                    double o = span_sum(pr, olo, ohi);
+                    if (g->sub[i] == 1) o = node_act(x, n, o, (double)(ohi - olo));
+                    o += bigadd[(size_t)n * K + j];
+                    dst[n * K + ns[n]] = g->a + j;
+                    out[n * K + ns[n]] = o;
+                    ns[n]++;
+                    pre[n] += x->scan * (o > 0 ? span_box(x, olo, ohi) : 0) + x->pack * o;
+                    sent += o;
+                    bytes += o * x->wrec;
+                }
+                msgs += ns[n];
+                if (g->sub[i] == 1 && sent > big) big = sent;
+            }
+        }
+        round_multi(x, t, K, act, ns, dst, out, pre, ch);
+    }
+    double *mark[2] = {m0, t};
+    const char *names[2] = {"render", "groups of 2 and 3 (scan, pack, sends, merges)"};
+    const char *states[2] = {"render", "compose"};
+    terms_of(x, mark, 2, names, states);
+    x->out->messages = msgs;
+    x->out->bytes = bytes;
+    x->out->mem_bytes = mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes + 2 * x->rec * big;
+out:
+    free(t), free(m0), free(pre), free(out), free(ch), free(bigadd), free(dst), free(ns), free(act);
+    free(bpix), free(hold);
+    for (int i = 0; i < nsize; i++) free(pref[i]);
+out0:
+    for (int i = 0; pl.g && i < pl.ng; i++)
+        free(pl.g[i].lo), free(pl.g[i].hi), free(pl.g[i].pos), free(pl.g[i].sub), free(pl.g[i].ord);
+    free(pl.g), free(pos), free(gof);
 }
 
 /* ---- DPFS, DPFSL: routed render, buffers, polls, two drains, gsync -- */
@@ -685,8 +1144,8 @@ static double dpfs_load(const mctx *x, const double *D, const double *Dcol, bool
             for (int d = 0; d < k; d++) {
                 double v = rows ? f.outA[d] : f.outB[d];
                 amt[s * k + d] = d == s ? 0
-                                 : last ? x->rec * rest(x, v) + (double)x->mc->net.header_bytes
-                                        : x->rec * (v - rest(x, v));
+                                 : last ? x->wrec * rest(x, v) + (double)x->mc->net.header_bytes
+                                        : x->wrec * (v - rest(x, v));
             }
         }
         double ld = line_load(k, amt);
@@ -708,6 +1167,10 @@ static void model_dpfs(mctx *x) {
     tab_frags(x);
     region_sums(x);
     memcpy(D, x->reg, Pz * sizeof *D);
+    /* routed fragments go in span order: a run a span */
+    double spans = 0;
+    for (size_t i = 0; i < x->st->ntris; i++) spans += x->st->tri[i].spans;
+    set_rho(x, x->st->fragments ? spans / (double)x->st->fragments : 1);
     region_areas(x, area);
     for (int k = 0; k < P; k++) Dcol[k % C] += D[k];
     double F = (double)x->st->fragments, fb = x->fbar;
@@ -739,8 +1202,9 @@ static void model_dpfs(mctx *x) {
         double inrest = (C - 1) * inlA[n] + (R - 1) * inlB[n];
         double work = fullout * (x->handle + x->send_ov + x->msgwait) +
                       fullin * (x->handle + x->recv_ov) +
-                      x->rec * x->cap * (x->send_b * fullout + x->recv_b * fullin) +
-                      x->pack * f.repack + x->merge * f.merged;
+                      x->wrec * x->cap * (x->send_b * fullout + x->recv_b * fullin) +
+                      x->cap * (x->encr * fullout + x->decr * fullin) + x->pack * f.repack +
+                      x->merge * f.merged;
         /* the merges of what the last messages carry are in the tail */
         double tailmerge = x->merge * inrest;
         work -= tailmerge > work ? 0 : tailmerge;
@@ -756,14 +1220,14 @@ static void model_dpfs(mctx *x) {
             double loads_big = floor(x->big[n] / x->cap);
             double burst_send = sec(x, loads_big * (send_cyc(x, x->cap) + x->msgwait));
             double link = channel_s(x, rowA[n / C] > colB[c] ? rowA[n / C] : colB[c]);
-            double own = wire(x, x->rec * x->cap * fullout, 0, 1); /* its injection */
+            double own = wire(x, x->wrec * x->cap * fullout, 0, 1); /* its injection */
             if (own > link) link = own;
             if (link > burst_send) T[n] += link - burst_send;
         }
         /* every node: its injection and ejection channels carry all it
          * sends and receives */
-        double inj = wire(x, x->rec * (x->cap * fullout + restout), 0, 1);
-        double ej = wire(x, x->rec * (x->cap * fullin + inrest), 0, 1);
+        double inj = wire(x, x->wrec * (x->cap * fullout + restout), 0, 1);
+        double ej = wire(x, x->wrec * (x->cap * fullin + inrest), 0, 1);
         if (inj > T[n]) T[n] = inj;
         if (ej > T[n]) T[n] = ej;
         mean_T += T[n] / P;
@@ -772,7 +1236,7 @@ static void model_dpfs(mctx *x) {
             if (j != c) sends += send_cyc(x, rest(x, f.outA[j])) + x->msgwait;
         tA[n] = T[n] + sec(x, sends);
         msgs += fullout + (C - 1) + (R - 1);
-        bytes += x->rec * (fullout * x->cap + restout);
+        bytes += x->wrec * (fullout * x->cap + restout);
     }
     /* drain A: every row partner's last A message, the row's flush
      * traffic through its busiest channel; then flush B, drain B */
@@ -782,7 +1246,7 @@ static void model_dpfs(mctx *x) {
         for (int j = 0; j < C; j++) {
             int p = r * C + j;
             if (p == n) continue;
-            double a = tA[p] + wire(x, inlA[n] * x->rec, hops(x, p, n), 1);
+            double a = tA[p] + wire(x, inlA[n] * x->wrec, hops(x, p, n), 1);
             if (a > last) last = a;
         }
         double all = tA[n] + (C - 1) * each;
@@ -801,7 +1265,7 @@ static void model_dpfs(mctx *x) {
         for (int i = 0; i < R; i++) {
             int p = i * C + c;
             if (p == n) continue;
-            double a = tB[p] + wire(x, inlB[n] * x->rec, hops(x, p, n), 1);
+            double a = tB[p] + wire(x, inlB[n] * x->wrec, hops(x, p, n), 1);
             if (a > last) last = a;
         }
         double all = tB[n] + (R - 1) * each;
@@ -843,8 +1307,9 @@ static const struct {
     const char *name;
     model_fn fn;
 } models[] = {
-    {"dpf", model_dpf},    {"dpfl", model_dpf},      {"dpfs", model_dpfs},
-    {"dpfsl", model_dpfs}, {"direct", model_direct}, {"bswap", model_bswap},
+    {"dpf", model_dpf},       {"dpfl", model_dpf},      {"dpfs", model_dpfs},
+    {"dpfsl", model_dpfs},    {"direct", model_direct}, {"bswap", model_bswap},
+    {"radixk", model_radixk}, {"swap23", model_swap23}, {"hybrid", model_hybrid},
 };
 
 /* The model's function for a scheme, or NULL. */
@@ -874,12 +1339,17 @@ static int prices(mctx *x, char *err, size_t errlen) {
     x->scan = price(p, "pix_scanned"), x->pack = price(p, "pix_packed");
     x->merge = price(p, "pix_merged"), x->handle = price(p, "msgs_handled");
     x->poll = price(p, "polls");
+    x->rle_er = price(p, "rle_runs_encoded"), x->rle_ep = price(p, "rle_pix_encoded");
+    x->rle_dr = price(p, "rle_runs_decoded"), x->rle_dp = price(p, "rle_pix_decoded");
+    x->tpack = price(p, "tris_sent");
     const machine_config *mc = x->mc;
     x->send_ov = mc->nx.send_overhead / 1000.0, x->send_b = mc->nx.send_byte / 1000.0;
     x->recv_ov = mc->nx.recv_overhead / 1000.0, x->recv_b = mc->nx.recv_byte / 1000.0;
     x->probe = mc->nx.probe / 1000.0, x->msgwait = mc->nx.msgwait / 1000.0;
     x->gsync = mc->nx.gsync_stage / 1000.0;
     x->rec = (double)mc->pix.record_bytes;
+    x->rle_rb = (double)mc->pix.rle_run_bytes, x->rle_pb = (double)mc->pix.rle_pixel_bytes;
+    x->tbytes = (double)mc->pix.screen_triangle_bytes;
     x->cyc = 1.0 / (double)mc->cpu.clock_hz;
     return 0;
 }
@@ -895,15 +1365,34 @@ int exp_model_eval(const exp_mstats *st, const machine_config *mc, const char *s
         snprintf(err, errlen, "the model has no terms for scheme '%s'", scheme);
         return EXP_MODEL_UNKNOWN;
     }
+    int box = opt && opt->hybrid_box > 0 ? opt->hybrid_box : COMP_DEFAULT_HYBRID_BOX;
+    if (!strcmp(scheme, "hybrid") && box != st->hybrid_box) {
+        snprintf(err, errlen,
+                 "--hybrid-box %d: the model's serial pass splits the triangles at a screen box "
+                 "of %d pixels",
+                 box, st->hybrid_box);
+        return EXP_MODEL_ERROR;
+    }
+    if (!strcmp(scheme, "radixk") && opt && opt->nk) {
+        int64_t prod = 1;
+        for (int i = 0; i < opt->nk && prod <= rows * cols; i++) prod *= opt->k[i];
+        if (prod != rows * cols) {
+            snprintf(err, errlen, "radixk: --k: the factors' product must be the %d nodes",
+                     rows * cols);
+            return EXP_MODEL_ERROR;
+        }
+    }
     if (rows * cols > 1024) {
         snprintf(err, errlen, "the model handles at most 1024 nodes, not %d", rows * cols);
         return EXP_MODEL_ERROR;
     }
-    mctx x = {.st = st, .mc = mc, .R = rows, .C = cols, .P = rows * cols, .out = out};
+    mctx x = {.st = st, .mc = mc, .R = rows, .C = cols, .P = rows * cols, .out = out, .opt = opt};
     x.W = st->width, x.H = st->height;
     x.cap = opt && opt->buffer_pixels > 0 ? opt->buffer_pixels : COMP_DEFAULT_BUFFER_PIXELS;
     x.max_pending = opt && opt->max_pending > 0 ? opt->max_pending : COMP_DEFAULT_MAX_PENDING;
     if (prices(&x, err, errlen)) return EXP_MODEL_ERROR;
+    x.rle = opt && opt->rle;
+    set_rho(&x, 0);
     if (comp_scheme_final_map(scheme, rows, cols, x.W, x.H, &x.map, err, errlen))
         return EXP_MODEL_ERROR;
     size_t P = (size_t)x.P;

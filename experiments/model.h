@@ -32,6 +32,8 @@
  * fragment appended, none Z-tested). */
 typedef struct exp_mtri {
     uint32_t verts, lights, specs, clips, setups, spans, frags;
+    uint16_t box;       /* its screen box's pixels (rast_pixel_bounds) */
+    uint16_t x0, x1, y; /* its fragments' x range (x1 exclusive), a row */
 } exp_mtri;
 
 /* The serial pass's statistics of a scene at one image size. */
@@ -45,6 +47,13 @@ typedef struct exp_mstats {
      * pixel, 0 for none: its node holds the pixel for sure, which the
      * expectation of a random deal does not see */
     uint32_t *big;
+    /* width * height: fragments on the pixel whose left neighbour holds a
+     * fragment of the same triangle (what --rle's runs follow) */
+    uint32_t *adj;
+    /* width * height: fragments of the triangles whose screen box holds at
+     * least hybrid_box pixels (those the hybrid sends, sort-middle) */
+    uint32_t *smid;
+    int hybrid_box;
     uint64_t fragments;     /* sum of depth                              */
     uint64_t active;        /* pixels with at least one fragment         */
     uint32_t max_depth;     /* the deepest pixel                         */

@@ -17,6 +17,8 @@ void exp_mstats_free(exp_mstats *st) {
     free(st->tri);
     free(st->depth);
     free(st->big);
+    free(st->adj);
+    free(st->smid);
     memset(st, 0, sizeof *st);
 }
 
@@ -67,7 +69,12 @@ int exp_mstats_measure(const scene *s, int width, int height, exp_mstats *st, ch
     st->tri = calloc(s->ntris ? s->ntris : 1, sizeof *st->tri);
     st->depth = calloc((size_t)W * st->height, sizeof *st->depth);
     st->big = calloc((size_t)W * st->height, sizeof *st->big);
-    if (!own || !st->tri || !st->depth || !st->big) goto out;
+    st->adj = calloc((size_t)W * st->height, sizeof *st->adj);
+    st->smid = calloc((size_t)W * st->height, sizeof *st->smid);
+    uint16_t *box = malloc((s->ntris ? s->ntris : 1) * sizeof *box);
+    if (!own || !st->tri || !st->depth || !st->big || !st->adj || !st->smid || !box) goto out;
+    st->hybrid_box = COMP_DEFAULT_HYBRID_BOX;
+    rast_pixel_bounds(ctx, box);
     double big_at = EXP_MODEL_BIG_SHARE * W * st->height;
     for (int y = 0; y < st->height; y++) own[y] = 1; /* owner 1: not self */
     if (rast_regions_init(&map, W, st->height, 1, cut, own)) goto out;
@@ -79,12 +86,23 @@ int exp_mstats_measure(const scene *s, int width, int height, exp_mstats *st, ch
         buf[1].n = 0;
         if (rast_draw(ctx, &idx, 1, &t, &c)) goto out;
         take_counts(&st->tri[i], &c, &before);
-        bool big = st->tri[i].frags >= big_at;
+        bool big = st->tri[i].frags >= big_at, sent = box[i] >= st->hybrid_box;
+        exp_mtri *tr = &st->tri[i];
+        tr->box = box[i];
+        tr->x0 = UINT16_MAX, tr->x1 = 0;
         for (size_t k = 0; k < buf[1].n; k++) {
-            size_t at = (size_t)buf[1].px[k].y * W + buf[1].px[k].x;
+            const rast_pixel *q = &buf[1].px[k];
+            size_t at = (size_t)q->y * W + q->x;
             st->depth[at]++;
+            st->smid[at] += sent;
+            /* the rasterizer appends a span left to right */
+            st->adj[at] += k > 0 && q[-1].y == q->y && q[-1].x + 1 == q->x;
             if (big && !st->big[at]) st->big[at] = (uint32_t)i + 1;
+            if (q->x < tr->x0) tr->x0 = q->x;
+            if (q->x + 1 > tr->x1) tr->x1 = (uint16_t)(q->x + 1);
+            if (k == buf[1].n / 2) tr->y = q->y;
         }
+        if (!buf[1].n) tr->x0 = 0;
     }
     depth_totals(st);
     rc = 0;
@@ -94,6 +112,7 @@ out:
     rast_pixbuf_free(&buf[1]);
     rast_regions_free(&map);
     free(own);
+    free(box);
     rast_ctx_free(ctx);
     if (rc) exp_mstats_free(st);
     return rc;
