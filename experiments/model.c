@@ -133,8 +133,8 @@ static inline uint32_t depth_at(const mctx *x, size_t p) {
 }
 
 /* Runs a record of the active pixels a group of g nodes out of P holds
- * (--rle): a pixel starts a run when it is held and its left neighbour is
- * not. Each fragment is dealt at random, but the s fragments a pixel
+ * (--rle), over the whole image: a pixel starts a run when it is held
+ * and its left neighbour is not. Each fragment is dealt at random, but the s fragments a pixel
  * shares with its left neighbour are one triangle's, so both are empty
  * with chance (1 - g/P)^(d + dl - s), and a run starts with chance
  * (1 - g/P)^dl - (1 - g/P)^(d + dl - s). */
@@ -150,7 +150,9 @@ static double rle_rho(const mctx *x, double g) {
         uint32_t dl = 0;
         for (int px = 0; px < st->width; px++) {
             size_t p = (size_t)y * st->width + px;
-            uint32_t d = depth_at(x, p), s = px ? st->adj[p] : 0;
+            /* every fragment, a big triangle's too: its spans are runs */
+            uint32_t d = x->hyb ? st->depth[p] - st->smid[p] : st->depth[p];
+            uint32_t s = px ? st->adj[p] : 0;
             if (s > d) s = d;
             if (s > dl) s = dl;
             act += 1 - pw[d];
@@ -474,6 +476,7 @@ static void model_dpf(mctx *x) {
     tab_active(x, 1);
     set_rho(x, rle_rho(x, 1));
     double *xb = hyb ? calloc(Pz, sizeof *xb) : NULL, *xr = hyb ? calloc(Pz, sizeof *xr) : NULL;
+    double tri_mem = 0; /* the hybrid: the most triangle bytes a node holds */
     if (hyb && (!xb || !xr)) {
         free(xb), free(xr);
         goto out;
@@ -488,6 +491,10 @@ static void model_dpf(mctx *x) {
              * it after them and rasterizes what it carries */
             xb[n] = x->tsent[(size_t)n * C + to] * x->tbytes;
             pre[n] = x->handle + x->send_ov + x->send_b * xb[n];
+            /* the message sent and the one taken, held in the stage */
+            int from = n - n % C + (n % C - j + C) % C;
+            double held = xb[n] + x->tsent[(size_t)from * C + n % C] * x->tbytes;
+            if (held > tri_mem) tri_mem = held;
             xr[dst[n]] = x->handle + x->recv_ov + x->recv_b * xb[n] + x->msgwait +
                          x->rast_in[(size_t)n * C + to];
             sent += xb[n];
@@ -497,13 +504,21 @@ static void model_dpf(mctx *x) {
     }
     free(xb), free(xr);
     memcpy(m1, t, Pz * sizeof *t);
-    /* the merged strip scanned and packed by final row, then phase 2 */
+    /* the merged strip scanned and packed by final row, then phase 2;
+     * its buffers and what it takes in (messages may come before their
+     * receives) are the other time a node's memory peaks */
+    double *pk2 = calloc(Pz, sizeof *pk2), *in2 = calloc(Pz, sizeof *in2);
+    if (!pk2 || !in2) {
+        free(pk2), free(in2);
+        goto out;
+    }
     for (int n = 0; n < P; n++) {
         double pk = 0;
         for (int i = 0; i < R; i++) {
             int k = i * C + n % C;
             if (k != n) pk += ag[k] + bR[(size_t)(n / C) * P + k];
         }
+        pk2[n] = pk;
         t[n] += sec(x, x->scan * colarea[n % C] + x->pack * pk);
         m2[n] = t[n];
     }
@@ -515,10 +530,15 @@ static void model_dpf(mctx *x) {
             int to = (n / C + j) % R;
             dst[n] = to * C + n % C;
             out[n] = ag[dst[n]] + bR[(size_t)(n / C) * P + dst[n]];
+            in2[dst[n]] += out[n];
         }
         stage(x, t, dst, out, NULL, arr, in, ch);
         for (int n = 0; n < P; n++) sent += out[n] * x->wrec;
     }
+    double held2 = 0;
+    for (int n = 0; n < P; n++)
+        if (pk2[n] + in2[n] > held2) held2 = pk2[n] + in2[n];
+    free(pk2), free(in2);
     double *mark[4] = {m0, m1, m2, t};
     const char *names[4] = {"render, scan, pack", "phase 1: exchanges along the row",
                             "scan strip, pack", "phase 2: exchanges along the column"};
@@ -526,56 +546,49 @@ static void model_dpf(mctx *x) {
     terms_of(x, mark, 4, names, states);
     x->out->messages = (double)P * ((C - 1) * (hyb ? 2 : 1) + (R - 1));
     x->out->bytes = sent;
+    double held1 = x->rec * (packed_max + (C - 1) * A1 / C) + tri_mem;
     x->out->mem_bytes = mem_base(x) + WH * (double)x->mc->mem.frame_pixel_bytes +
-                        x->rec * (packed_max + (C - 1) * A1 / C);
+                        (held1 > x->rec * held2 ? held1 : x->rec * held2);
 out:
     free(a1), free(ag), free(area), free(t), free(m0), free(m1), free(m2);
     free(out), free(pre), free(arr), free(in), free(dst), free(ch), free(b1), free(bR), free(s1);
 }
 
-/* The column strip (of phase 1) that pixel (px, y) of the final map is in. */
-static int strip_of(const mctx *x, int px, int y) {
-    const rast_regions *m = &x->map;
-    int lo = 0, hi = m->ncols - 1;
-    while (lo < hi) { /* the cell with xcut[j] <= px < xcut[j + 1] */
-        int mid = (lo + hi + 1) / 2;
-        if (m->xcut[mid] <= px) lo = mid;
-        else hi = mid - 1;
-    }
-    return m->owner[(size_t)y * m->ncols + lo] % x->C;
-}
-
 /* The hybrid (hybrid.c): a triangle whose screen box holds at least
  * --hybrid-box pixels and that has fragments is sent to the strips of its
- * row that its fragments reach (those at its x range's ends and middle on
- * its middle fragment's row), each of which sets it up and draws its
- * share of the spans and fragments; its node keeps only the geometry.
- * The rest is DPF's. */
+ * row that its fragments reach, each of which sets it up and draws a share
+ * of its spans and fragments; its node keeps only the geometry. Which
+ * strips, and their shares: the final map's cells on its middle fragment's
+ * row that its x range overlaps, by overlap. The rest is DPF's. */
 static void model_hybrid(mctx *x) {
     const exp_mstats *st = x->st;
+    const rast_regions *map = &x->map;
     int C = x->C, P = x->P;
     double big_at = EXP_MODEL_BIG_SHARE * st->width * st->height;
     x->tsent = calloc((size_t)P * C, sizeof *x->tsent);
     x->rast_in = calloc((size_t)P * C, sizeof *x->rast_in);
-    if (!x->tsent || !x->rast_in) goto out;
+    double *share = calloc((size_t)C, sizeof *share);
+    if (!x->tsent || !x->rast_in || !share) goto out;
     for (size_t i = 0; i < st->ntris; i++) {
         const exp_mtri *t = &st->tri[i];
         if (t->box < st->hybrid_box || !t->frags) continue;
-        int n = node_of(x, (uint32_t)i), cs[3], nc = 0;
-        int xs[3] = {t->x0, (t->x0 + t->x1 - 1) / 2, t->x1 - 1};
-        for (int k = 0; k < 3; k++) {
-            int c = strip_of(x, xs[k], t->y), seen = 0;
-            for (int j = 0; j < nc; j++) seen |= cs[j] == c;
-            if (!seen) cs[nc++] = c;
+        int n = node_of(x, (uint32_t)i);
+        memset(share, 0, (size_t)C * sizeof *share);
+        const int32_t *own = map->owner + (size_t)t->y * map->ncols;
+        for (int j = 0; j < map->ncols && map->xcut[j] < t->x1; j++) {
+            int a = map->xcut[j] > t->x0 ? map->xcut[j] : t->x0;
+            int b = map->xcut[j + 1] < t->x1 ? map->xcut[j + 1] : t->x1;
+            if (b > a) share[own[j] % C] += (double)(b - a) / (t->x1 - t->x0);
         }
         double draw = x->span * t->spans + t->frags * (x->test + x->write * x->wratio);
         x->geo[n] -= x->setup * t->setups + x->span * t->spans;
         x->frag[n] -= t->frags;
         if (t->frags < big_at) x->fsmall[n] -= t->frags;
-        for (int j = 0; j < nc; j++) {
-            x->tsent[(size_t)n * C + cs[j]] += 1;
-            x->rast_in[(size_t)n * C + cs[j]] += x->setup * t->setups + draw / nc;
-        }
+        for (int c = 0; c < C; c++)
+            if (share[c] > 0) {
+                x->tsent[(size_t)n * C + c] += 1;
+                x->rast_in[(size_t)n * C + c] += x->setup * t->setups + draw * share[c];
+            }
     }
     x->fbar_small = 0;
     for (int n = 0; n < P; n++) x->fbar_small += x->fsmall[n] / P;
@@ -583,7 +596,7 @@ static void model_hybrid(mctx *x) {
     model_dpf(x);
     x->hyb = false;
 out:
-    free(x->tsent), free(x->rast_in);
+    free(x->tsent), free(x->rast_in), free(share);
     x->tsent = x->rast_in = NULL;
 }
 

@@ -108,8 +108,8 @@ Test(model, two_nodes_send_one_message_each, .init = setup) {
     measure(two_tris, &s, &st);
     double s_cyc = 1.0 / (double)mc.cpu.clock_hz;
     double nx = (mc.nx.send_overhead + mc.nx.recv_overhead) / 1000.0 * s_cyc;
-    const char *names[] = {"dpf", "dpfl", "direct", "bswap", "dpfs", "dpfsl"};
-    for (int i = 0; i < 6; i++) {
+    const char *names[] = {"dpf", "dpfl", "direct", "bswap", "dpfs", "dpfsl", "radixk", "swap23"};
+    for (int i = 0; i < 8; i++) {
         exp_model m = eval(&st, names[i], 1, 2);
         cr_assert_eq(m.messages, 2, "%s: %g messages", names[i], m.messages);
         cr_assert_gt(m.compose_s, nx, "%s: compose %g s", names[i], m.compose_s);
@@ -184,6 +184,81 @@ Test(model, render_falls_with_p, .init = setup) {
         cr_assert_lt(m.render_s, prev, "%dx%d", shapes[k][0], shapes[k][1]);
         cr_assert_gt(m.render_s, floor_s);
         prev = m.render_s;
+    }
+    exp_mstats_free(&st);
+    scene_free(&s);
+}
+
+/* A model with options that must succeed. */
+static exp_model eval_opt(const exp_mstats *st, const char *scheme, int rows, int cols,
+                          const comp_options *o) {
+    exp_model m;
+    char err[512];
+    cr_assert_eq(exp_model_eval(st, &mc, scheme, rows, cols, 0, o, &m, err, sizeof err), 0,
+                 "%s %dx%d: %s", scheme, rows, cols, err);
+    return m;
+}
+
+/* Radix-k with k = 2 at every round is binary swap, term for term; other
+ * factor vectors send sum (k_i - 1) messages a node, on any shape, and a
+ * vector whose product is not P is refused. */
+Test(model, radixk_of_twos_is_bswap, .init = setup) {
+    scene s;
+    exp_mstats st;
+    char err[512];
+    scene_options o = {.source = "teapot", .size = 6, .ground = -1};
+    cr_assert_eq(scene_load(&o, &s, err, sizeof err), 0, "%s", err);
+    cr_assert_eq(exp_mstats_measure(&s, 96, 96, &st, err, sizeof err), 0, "%s", err);
+    comp_options twos = {.nk = 4, .k = {2, 2, 2, 2}};
+    exp_model r = eval_opt(&st, "radixk", 4, 4, &twos), b = eval(&st, "bswap", 4, 4);
+    cr_assert_float_eq(r.frame_s, b.frame_s, 1e-12 * b.frame_s, "%.12g vs %.12g", r.frame_s,
+                       b.frame_s);
+    cr_assert_float_eq(r.bytes, b.bytes, 1e-9 * b.bytes);
+    cr_assert_eq(r.messages, b.messages);
+    /* 3 x 4 by default: k = 4, 3 (the columns', then the rows'), 3 + 2
+     * messages a node */
+    exp_model d = eval(&st, "radixk", 3, 4);
+    cr_assert_eq(d.messages, 12 * 5, "%g", d.messages);
+    comp_options one = {.nk = 1, .k = {12}};
+    exp_model ds = eval_opt(&st, "radixk", 3, 4, &one);
+    cr_assert_eq(ds.messages, 12 * 11, "%g", ds.messages);
+    comp_options bad = {.nk = 2, .k = {4, 4}};
+    exp_model m;
+    cr_assert_eq(exp_model_eval(&st, &mc, "radixk", 3, 4, 0, &bad, &m, err, sizeof err),
+                 EXP_MODEL_ERROR);
+    cr_assert(strstr(err, "12 nodes"), "%s", err);
+    /* 2-3 swap on 12: groups 3, 6, 12; the hybrid: DPF's messages and one
+     * triangle message beside each of phase 1's */
+    exp_model w = eval(&st, "swap23", 3, 4);
+    cr_assert_gt(w.messages, 12, "%g", w.messages);
+    cr_assert_lt(w.messages, 12 * 11, "%g", w.messages);
+    exp_model h = eval(&st, "hybrid", 3, 4), p = eval(&st, "dpf", 3, 4);
+    cr_assert_eq(h.messages, 12 * (2 * 3 + 2), "%g", h.messages);
+    cr_assert_eq(p.messages, 12 * (3 + 2), "%g", p.messages);
+    comp_options box = {.hybrid_box = 64};
+    cr_assert_eq(exp_model_eval(&st, &mc, "hybrid", 3, 4, 0, &box, &m, err, sizeof err),
+                 EXP_MODEL_ERROR);
+    exp_mstats_free(&st);
+    scene_free(&s);
+}
+
+/* --rle: two nodes, each holding one triangle in the other's half (left
+ * and right: 2-3 swap's halves are top and bottom), send all of its
+ * pixels; a triangle's spans are its runs, so the bytes are a run header
+ * a span and a run pixel a fragment, fewer than the records' bytes. */
+Test(model, rle_bytes_are_runs_and_pixels, .init = setup) {
+    scene s;
+    exp_mstats st;
+    measure(two_tris, &s, &st);
+    double spans = st.tri[0].spans + st.tri[1].spans;
+    double want = spans * mc.pix.rle_run_bytes + (double)st.fragments * mc.pix.rle_pixel_bytes;
+    comp_options rle = {.rle = true};
+    const char *names[] = {"direct", "dpf", "bswap", "radixk"};
+    for (int i = 0; i < 4; i++) {
+        exp_model r = eval_opt(&st, names[i], 1, 2, &rle), p = eval(&st, names[i], 1, 2);
+        cr_assert_float_eq(r.bytes, want, 1e-6 * want, "%s: %g bytes, not %g", names[i], r.bytes,
+                           want);
+        cr_assert_lt(r.bytes, p.bytes, "%s", names[i]);
     }
     exp_mstats_free(&st);
     scene_free(&s);
