@@ -43,7 +43,7 @@ expect_status model_auto_mesh 0 "$DS" model teapot --size 20 --procs 15 --mesh 3
     --set network.router_delay_ps=400000 --json
 expect_eq model_auto_same_choice "$(json_str "$TMP/out" scheme)" "$chosen"
 expect_status run_auto_text 0 "$DS" run teapot --size 20 --procs 8 --scheme auto
-expect_match run_auto_text_line "$TMP/out" '^  auto: the model chose (dpf|dpfl|dpfs|dpfsl|direct|bswap), its frame'
+expect_match run_auto_text_line "$TMP/out" '^  auto: the model chose (dpf|dpfl|dpfs|dpfsl|direct|bswap|radixk|swap23|hybrid), its frame'
 
 # sweep: an auto row per P with the chosen scheme and the model's frame
 expect_status sweep_auto 0 "$DS" sweep teapot --size 20 --schemes auto,dpfl --procs 8,32 --csv -
@@ -52,6 +52,19 @@ n=$(grep -Ec '^teapot,auto,(8|32),.*,(dpf|dpfl|dpfs|dpfsl|direct|bswap),[0-9.e+-
 expect_eq sweep_auto_rows "$n" 2
 n=$(grep -Ec '^teapot,dpfl,.*,,$' "$TMP/out")
 expect_eq sweep_other_rows_have_no_choice "$n" 2
+# the schemes after binary swap on a mesh that is not a power of two, with
+# --rle: the model near the simulator, the same number of messages
+for s in radixk swap23 hybrid; do
+    expect_status "model_$s" 0 "$DS" model teapot --size 20 --procs 12 --mesh 3x4 --scheme "$s" \
+        --rle --json
+    mf=$(json_num "$TMP/out" frame_s)
+    mm=$(json_num "$TMP/out" messages)
+    expect_status "run_$s" 0 "$DS" run teapot --size 20 --procs 12 --mesh 3x4 --scheme "$s" --rle \
+        --json
+    within "model_${s}_near_the_simulator" "$mf" "$(json_num "$TMP/out" frame_s)" 0.10
+    expect_eq "model_${s}_messages" "$mm" "$(json_num "$TMP/out" messages)"
+done
+
 # without auto the layout is the shared one
 expect_status sweep_plain 0 "$DS" sweep teapot --size 20 --schemes dpfl --procs 8 --csv -
 expect_match sweep_plain_header "$TMP/out" '^scene,scheme,procs,.*,mesh,idle_s,messages,bytes$'
