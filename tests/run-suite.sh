@@ -82,11 +82,13 @@ if [ "${1:-}" != "--cli-only" ]; then
     run_unit "unit" "${1:?unit test binary}"
     [ -n "${2:-}" ] && run_unit "unit (asan+ubsan, ucontext)" "$2"
 fi
+# the signal tests time their kills: they run last, alone
 scripts=(tests/cli/test_docs.sh)
 for f in tests/cli/test_*.sh tests/hostile/test_*.sh tests/golden/check.sh; do
-    [ "$f" = tests/cli/test_docs.sh ] || scripts+=("$f")
+    case $f in tests/cli/test_docs.sh | tests/hostile/test_signals.sh) ;; *) scripts+=("$f") ;; esac
 done
 run_scripts "${scripts[@]}"
+run_scripts tests/hostile/test_signals.sh
 
 echo "== done in $((SECONDS - started)) s"
 p=$(grep -c '^ok ' "$RESULTS"); f=$(grep -c '^FAIL ' "$RESULTS")
