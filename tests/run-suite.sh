@@ -70,7 +70,9 @@ run_scripts() {   # script...
         while [ -n "${names[$i]:-}" ]; do i=$((i + 1)); done
         names[$i]=$f
         logs[$i]=$(mktemp)
-        bash "$f" >"${logs[$i]}" 2>&1 &
+        # a background job starts with SIGINT ignored: the signal tests
+        # need it back
+        DOCS_SKIP=docs/reproduction.md env --default-signal=INT bash "$f" >"${logs[$i]}" 2>&1 &
         pids[$i]=$!
         running=$((running + 1))
         if [ "$running" -ge 2 ]; then wait_one; running=$((running - 1)); fi
@@ -82,13 +84,11 @@ if [ "${1:-}" != "--cli-only" ]; then
     run_unit "unit" "${1:?unit test binary}"
     [ -n "${2:-}" ] && run_unit "unit (asan+ubsan, ucontext)" "$2"
 fi
-# the signal tests time their kills: they run last, alone
-scripts=(tests/cli/test_docs.sh)
+scripts=(tests/cli/test_docs_paper.sh tests/cli/test_docs.sh)
 for f in tests/cli/test_*.sh tests/hostile/test_*.sh tests/golden/check.sh; do
-    case $f in tests/cli/test_docs.sh | tests/hostile/test_signals.sh) ;; *) scripts+=("$f") ;; esac
+    case $f in tests/cli/test_docs.sh | tests/cli/test_docs_paper.sh) ;; *) scripts+=("$f") ;; esac
 done
 run_scripts "${scripts[@]}"
-run_scripts tests/hostile/test_signals.sh
 
 echo "== done in $((SECONDS - started)) s"
 p=$(grep -c '^ok ' "$RESULTS"); f=$(grep -c '^FAIL ' "$RESULTS")

@@ -26,6 +26,15 @@ here=$(cd "$(dirname "$0")" && pwd)
 update=false
 [ "${1:-}" = "--update" ] && update=true
 
+# The docs to check: all of them, or $DOCS_ONLY (names separated by
+# spaces), less $DOCS_SKIP (the test suite checks reproduction.md in
+# test_docs_paper.sh, beside the rest, on the other core).
+docs=()
+for doc in ${DOCS_ONLY:-README.md docs/*.md}; do
+    case " ${DOCS_SKIP:-} " in *" $doc "*) continue ;; esac
+    docs+=("$doc")
+done
+
 # The output of one block's command into $2 (cached by command text):
 # "deltasim ARGS", or "deltasim ARGS | FILTER" with FILTER a shell
 # pipeline run on what the command printed (or wrote into @OUT@).
@@ -60,7 +69,7 @@ run_block() {   # command-text out-file -> status
 prerun() {
     local -a specs=()
     local doc line spec cmd key words file
-    for doc in README.md docs/*.md; do
+    for doc in "${docs[@]}"; do
         [ -f "$doc" ] || continue
         while IFS= read -r spec; do specs+=("$spec"); done < <(
             grep -o '<!-- \(begin\|quote\): deltasim [^>]*-->' "$doc" |
@@ -116,7 +125,7 @@ quotes() {
     printf '%s\n' "$out$rest"
 }
 
-for doc in README.md docs/*.md; do
+for doc in "${docs[@]}"; do
     [ -f "$doc" ] || continue
     grep -q '^<!-- begin: \|<!-- quote: ' "$doc" || continue
     nquote=0
