@@ -52,6 +52,7 @@ static const key_def keys[] = {
     {"memory", "program_bytes", K_U64, OFF(mem.program_bytes), true},
     {"memory", "triangle_bytes", K_U64, OFF(mem.triangle_bytes), false},
     {"memory", "frame_pixel_bytes", K_U64, OFF(mem.frame_pixel_bytes), false},
+    {"simulation", "header_window_ps", K_PS, OFF(sim.header_window_ps), true},
     {"network", "router_delay_ps", K_PS, OFF(net.router_delay_ps), false},
     {"network", "channel_bandwidth", K_U64, OFF(net.channel_bandwidth), false},
     {"network", "injection_bandwidth", K_U64, OFF(net.injection_bandwidth), false},
@@ -81,7 +82,8 @@ static const key_def keys[] = {
 #define NKEYS (sizeof keys / sizeof keys[0])
 
 static const char *const sections[] = {
-    "machine", "mesh", "partitions", "cpu", "memory", "network", "nx", "pixels", "costs",
+    "machine", "mesh",    "partitions", "simulation", "cpu",
+    "memory",  "network", "nx",         "pixels",     "costs",
 };
 #define NSECTIONS (sizeof sections / sizeof sections[0])
 

@@ -97,6 +97,11 @@ typedef struct machine_config {
         sim_time lane_reuse_ps;       /* a tail's crossing to the next     */
     } net;
 
+    struct {                       /* [simulation]: how, not what        */
+        sim_time header_window_ps; /* header steps this far ahead of an
+                                      event run inside it (0: none, net.h) */
+    } sim;
+
     struct { /* [nx] software, charged to the CPU */
         machine_mcycles send_overhead, send_byte;
         machine_mcycles recv_overhead, recv_byte;

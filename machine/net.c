@@ -203,12 +203,13 @@ static void take(net *n, channel *c, int v, worm *w, sim_time at) {
     queue_grant(n, w);
 }
 
-/* The header of w asks for route[w->k] now: the free lane that frees
- * first (the lowest at a tie), else the channel's FIFO. A lane is only
- * ever free while the FIFO is empty (a release hands it to the head). */
-static void request(net *n, worm *w) {
+/* The header of w asks for route[w->k] at `at` (now, or within the
+ * header window after it): the free lane that frees first (the lowest at
+ * a tie), else the channel's FIFO. A lane is only ever free while the
+ * FIFO is empty (a release hands it to the head). */
+static void request(net *n, worm *w, sim_time at) {
     channel *c = &n->ch[route_at(w->f, w->k)];
-    w->req_at = sim_now(n->eng);
+    w->req_at = at;
     if (!c->wait_head) {
         const lane *ls = &n->lanes[(size_t)(c - n->ch) * (size_t)n->lanes_per];
         int best = -1;
@@ -228,10 +229,36 @@ static void request(net *n, worm *w) {
 
 /* Event: a header reaches the router where it asks for its next channel. */
 static void ev_request(sim_engine *eng, void *arg, uint64_t data) {
-    (void)eng;
     net *n = arg;
-    request(n, (worm *)(uintptr_t)data);
+    request(n, (worm *)(uintptr_t)data, sim_now(eng));
     process_grants(n);
+}
+
+/* w's header asks for its next channel at q (>= now): at once when q is
+ * within the header window of now (net.h; always at q == now), else in an
+ * event at q. */
+static void step(net *n, worm *w, sim_time q) {
+    if (q - sim_now(n->eng) <= n->cfg.sim.header_window_ps) {
+        request(n, w, q);
+        return;
+    }
+    /* what the step will read, fetched now: by then dozens of events have
+     * run, too few to evict it, while on a large mesh the channel has long
+     * left the cache (a hint only) */
+    const flow *f = w->f;
+    int next = route_at(f, w->k);
+    __builtin_prefetch(&n->ch[next], 1);
+    __builtin_prefetch(lane_of(n, next, 0), 1);
+    /* and the channels whose release that grant will work out (advance:
+     * j = w->k - 1 - window, and j + 1) */
+    int j = w->k - 1 - w->window;
+    if (j >= w->released - 1 && j + 1 < f->len) {
+        int after = route_at(f, j + 1);
+        __builtin_prefetch(&n->ch[after], 1);
+        __builtin_prefetch(lane_of(n, after, 0), 1);
+        if (j >= 0) __builtin_prefetch(lane_of(n, route_at(f, j), 0), 1);
+    }
+    sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)w);
 }
 
 /* Event: the last tail left the source. */
@@ -317,10 +344,8 @@ static void release_flow(net *n, flow *f) {
 static void ev_delivered(sim_engine *eng, void *arg, uint64_t data) {
     (void)eng;
     net *n = arg;
-    flow *f = (flow *)(uintptr_t)data;
-    net_transfer *t = f->t;
+    net_transfer *t = (net_transfer *)(uintptr_t)data;
     n->in_flight--;
-    release_flow(n, f);
     if (t->delivered) t->delivered(t, t->delivered_at);
 }
 
@@ -342,7 +367,7 @@ static void free_lane(net *n, channel *c, lane *l, int v, sim_time at) {
     if (next) {
         c->wait_head = next->next_wait;
         if (!c->wait_head) c->wait_tail = NULL;
-        take(n, c, v, next, at);
+        take(n, c, v, next, at > next->req_at ? at : next->req_at);
     }
 }
 
@@ -388,7 +413,10 @@ static void drained(net *n, worm *w, int j, sim_time at) {
         g->behind = false;
         sim_time q = g->grant_at + step_delay(n, g->f->len, g->k - 1);
         if (at + g->f->flit_ps > q) q = at + g->f->flit_ps;
-        sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)g);
+        /* (a step that could run now still takes an event when there is
+         * no window: the order the network has always had) */
+        if (n->cfg.sim.header_window_ps > 0) step(n, g, q);
+        else sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)g);
     }
     if (l->pending >= 0) {
         sim_time p = l->pending > at + g->f->flit_ps ? l->pending : at + g->f->flit_ps;
@@ -455,7 +483,9 @@ static void advance(net *n, worm *w, int m) {
         net_transfer *t = f->t;
         t->delivered_at = f->delivered_max;
         n->tot.contention_ps += t->delivered_at - t->start - t->ideal_ps;
-        sim_schedule(n->eng, t->delivered_at, ev_delivered, n, (uint64_t)(uintptr_t)f);
+        /* nothing reads the flow again: only the transfer's callback */
+        release_flow(n, f);
+        sim_schedule(n->eng, t->delivered_at, ev_delivered, n, (uint64_t)(uintptr_t)t);
     }
 }
 
@@ -470,8 +500,11 @@ static void process_grants(net *n) {
         if (!n->grant_head) n->grant_tail = NULL;
         flow *f = w->f;
         int k = w->k;
+        if (k == f->len - 1) {
+            advance(n, w, k); /* may give the flow back */
+            continue;
+        }
         advance(n, w, k);
-        if (k == f->len - 1) continue;
         const lane *l = lane_of(n, route_at(f, k), w->lane[(unsigned)k & w->mask]);
         w->k++;
         if (l->drainer != w) { /* behind another tail: drained() goes on */
@@ -480,26 +513,7 @@ static void process_grants(net *n) {
         }
         sim_time q = w->grant_at + step_delay(n, f->len, k);
         if (l->drain_at + f->flit_ps > q && l->drain_at > 0) q = l->drain_at + f->flit_ps;
-        if (q == sim_now(n->eng)) {
-            request(n, w);
-        } else {
-            /* what the step will read, fetched now: by then dozens of
-             * events have run, too few to evict it, while on a large
-             * mesh the channel has long left the cache (a hint only) */
-            int next = route_at(f, w->k);
-            __builtin_prefetch(&n->ch[next], 1);
-            __builtin_prefetch(lane_of(n, next, 0), 1);
-            /* and the channels whose release that grant will work out
-             * (advance: j = w->k - 1 - window, and j + 1) */
-            int j = w->k - 1 - w->window;
-            if (j >= w->released - 1 && j + 1 < f->len) {
-                int after = route_at(f, j + 1);
-                __builtin_prefetch(&n->ch[after], 1);
-                __builtin_prefetch(lane_of(n, after, 0), 1);
-                if (j >= 0) __builtin_prefetch(lane_of(n, route_at(f, j), 0), 1);
-            }
-            sim_schedule(n->eng, q, ev_request, n, (uint64_t)(uintptr_t)w);
-        }
+        step(n, w, q);
     }
     n->granting = false;
 }
@@ -697,7 +711,7 @@ void net_send(net *n, net_transfer *t) {
         w->wire = packet_payload(n, t->bytes, i, count) + n->cfg.net.header_bytes;
         w->stream = machine_stream_ps(w->wire, f->stream_bw);
         w->window = worm_window(n, w->wire);
-        request(n, w);
+        request(n, w, t->start);
     }
     process_grants(n);
 }

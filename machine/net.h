@@ -41,7 +41,17 @@
  *     delivered - start = 2 * interface_delay + hops * router_delay + S
  * and its tail leaves the source at S (when the buffers cover the hops);
  * net_idle_time gives the exact figure for trains.
- * Events: one per header step across a channel plus two per transfer.
+ * Events: one per header step across a channel plus two per transfer,
+ * and then a header asks for each channel at its own time, so a channel's
+ * FIFO serves headers in the order they reach it. header_window_ps > 0
+ * (a setting of the simulation, not of the machine) trades some of that
+ * order for host time: a step that falls within the window after the
+ * current event's time runs inside that event, so a header crosses up to
+ * window / router_delay channels per event, and a header that reaches a
+ * channel at time q may be served before one whose event, run later,
+ * asks for it at a time before q. Every such run is still a pure function
+ * of its inputs; only the ties and overtakings inside a window differ
+ * from the stepwise order (docs/machine.md, "Large meshes").
  *
  * XY routing makes every worm take its channels in an order (all X
  * channels, then all Y channels, then the ejection channel) that admits no

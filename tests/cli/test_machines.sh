@@ -40,15 +40,28 @@ expect_status machines_64x64_has_no_8192 2 "$DS" run teapot --size 1 --procs 819
     --machine machine/delta-64x64.ini --width 8
 expect_match machines_64x64_8192_named "$TMP/err" '8192'
 
-# a Delta-sized partition: the Delta's numbers, only the name differs
+# a Delta-sized partition: the Delta's numbers, only the name differs,
+# once the big file's header window is set to the Delta file's (none)
+strip_host() { sed 's/"machine": "[^"]*"//; s/"wall_s": [^,]*//; s/"host_peak_rss_mb": [^,]*//'; }
 "$DS" run teapot --size 2 --procs 64 --scheme dpfsl --width 64 --json \
-    --machine machine/delta.ini | sed 's/"machine": "[^"]*"//; s/"wall_s": [^,]*//; s/"host_peak_rss_mb": [^,]*//' >"$TMP/d.json"
+    --machine machine/delta.ini | strip_host >"$TMP/d.json"
 "$DS" run teapot --size 2 --procs 64 --scheme dpfsl --width 64 --json \
-    --machine machine/delta-128x128.ini | sed 's/"machine": "[^"]*"//; s/"wall_s": [^,]*//; s/"host_peak_rss_mb": [^,]*//' >"$TMP/b.json"
+    --machine machine/delta-128x128.ini --set simulation.header_window_ps=0 | strip_host >"$TMP/b.json"
 if [ -s "$TMP/d.json" ] && cmp -s "$TMP/d.json" "$TMP/b.json"; then
     pass machines_delta_partition_same_numbers
 else
     fail machines_delta_partition_same_numbers "$(diff "$TMP/d.json" "$TMP/b.json" | head -c 300)"
+fi
+# and with the window, a 1,024-node frame within 0.5 % of the stepwise one
+frame_of() { "$DS" run tree --procs 1024 --scheme dpfsl --machine machine/delta-64x64.ini --json "$@" |
+    sed -n 's/.*"frame_ps": \([0-9]*\).*/\1/p'; }
+f_step=$(frame_of --set simulation.header_window_ps=0)
+f_win=$(frame_of)
+if [ -n "$f_step" ] && [ -n "$f_win" ] &&
+    awk -v a="$f_step" -v b="$f_win" 'BEGIN { d = (b - a) / a; exit !(d < 0.005 && d > -0.005) }'; then
+    pass machines_header_window_frame_close
+else
+    fail machines_header_window_frame_close "stepwise $f_step ps, with the window $f_win ps"
 fi
 
 # the BookSim2 reference file has the Delta's nodes: from [nx] on it is

@@ -419,3 +419,77 @@ Test(machine_net, a_shallow_buffer_throttles_the_stream) {
     cr_assert_eq(idle_one(&c, 1, 32, 0, 3, 100000, NULL),
                  3 * c.net.router_delay_ps + machine_stream_ps(100016, 25000000));
 }
+
+/* ---- the header window ([simulation] header_window_ps) --------------- */
+
+Test(machine_net, a_header_window_keeps_the_idle_closed_form) {
+    machine_config c = load_delta();
+    c.sim.header_window_ps = 64 * c.net.router_delay_ps; /* longer than any route here */
+    c.net.packet_bytes = 1024;
+    const uint64_t sizes[] = {0, 1, 1000, 5000};
+    const int dsts[] = {0, 1, 9, 63};
+    for (size_t i = 0; i < sizeof sizes / sizeof *sizes; i++)
+        for (size_t d = 0; d < sizeof dsts / sizeof *dsts; d++)
+            (void)idle_one(&c, 8, 8, 0, dsts[d], sizes[i], NULL); /* asserts ideal == actual */
+}
+
+/* Every node of an 8 x 8 mesh sends to every other at once (empty and
+ * short messages, the composition's burst), with the header window given;
+ * returns the sum over transfers of delivered - start, and the events. */
+static sim_time burst_all_to_all(sim_time window, uint64_t *events, sim_time *last) {
+    machine_config c = load_delta();
+    c.sim.header_window_ps = window;
+    sim_engine *eng = sim_create(NULL);
+    net *n = net_create(eng, &c, 8, 8);
+    enum { P = 64, K = P * (P - 1) };
+    offer *o = calloc(K, sizeof *o);
+    int k = 0;
+    for (int s = 0; s < P; s++)
+        for (int j = 1; j < P; j++) {
+            o[k].t = (net_transfer){.src = s, .dst = (s + j) % P, .bytes = (uint64_t)(j % 3) * 40};
+            o[k].at = (sim_time)(s % 4) * SIM_US;
+            k++;
+        }
+    run_offers(eng, n, o, K);
+    sim_time sum = 0;
+    *last = 0;
+    for (int i = 0; i < K; i++) {
+        cr_assert_geq(o[i].t.delivered_at - o[i].t.start, o[i].t.ideal_ps);
+        sum += o[i].t.delivered_at - o[i].t.start;
+        if (o[i].t.delivered_at > *last) *last = o[i].t.delivered_at;
+    }
+    for (int ch = 0; ch < P * MESH_NPORTS; ch++)
+        if (mesh_channel_exists(net_mesh(n), ch))
+            cr_assert_geq(net_channel(n, ch)->wait_ps, 0, "a grant before its request");
+    *events = sim_events_executed(eng);
+    free(o);
+    net_destroy(n);
+    sim_destroy(eng);
+    return sum;
+}
+
+Test(machine_net, a_header_window_takes_fewer_events_and_stays_close) {
+    uint64_t ev0, ev1, ev2, ev_long;
+    sim_time last0, last1, last2, last_long;
+    sim_time d = load_delta().net.router_delay_ps;
+    sim_time sum0 = burst_all_to_all(0, &ev0, &last0);
+    sim_time sum1 = burst_all_to_all(16 * d, &ev1, &last1); /* the large meshes' window */
+    sim_time sum2 = burst_all_to_all(16 * d, &ev2, &last2);
+    cr_assert_eq(sum1, sum2, "a run is a pure function of its inputs");
+    cr_assert_eq(last1, last2);
+    cr_assert_eq(ev1, ev2);
+    cr_assert_lt(ev1 * 3, ev0 * 2, "%llu events with the window against %llu without",
+                 (unsigned long long)ev1, (unsigned long long)ev0);
+    /* the order inside a window moves this burst's times: a few per cent
+     * either way (as any change of order does in a burst this contended),
+     * with no bias in the mean */
+    double d_sum = (double)(sum1 - sum0) / (double)sum0;
+    double d_last = (double)(last1 - last0) / (double)last0;
+    cr_assert_lt(d_sum < 0 ? -d_sum : d_sum, 0.03, "mean latency moved by %.4f", d_sum);
+    cr_assert_lt(d_last < 0 ? -d_last : d_last, 0.10, "the last delivery moved by %.4f", d_last);
+    /* a window of whole routes serves each channel in the order worms
+     * were sent, and the burst's mean latency grows: why the window is
+     * kept short (docs/machine.md) */
+    sim_time sum_long = burst_all_to_all(256 * d, &ev_long, &last_long);
+    cr_assert_gt((double)(sum_long - sum0) / (double)sum0, 0.2);
+}
