@@ -34,8 +34,11 @@
 /* Heap bytes a simulated node uses, measured on the 512-node DPFSL frames
  * of the paper's scenes (docs/performance.md). */
 #define HEAP_PER_NODE ((size_t)36 * 1024)
-/* A cap: the block stays with the process until it exits. */
-#define HEAP_PREFAULT_MAX ((size_t)64 * 1024 * 1024)
+/* A cap: the block stays with the process until it exits. High enough
+ * for a 16,384-node frame's records (36 KiB a node: 576 MiB), faulted in
+ * at once instead of a page at a time as messages first touch them (a
+ * 4,096-node frame: about 20 % of its host time, docs/performance.md). */
+#define HEAP_PREFAULT_MAX ((size_t)1024 * 1024 * 1024)
 /* The x86-64 and arm64 (4 KB granule) transparent huge page. */
 #define HUGE_PAGE_BYTES ((uintptr_t)2 * 1024 * 1024)
 /* glibc's own limits for its sliding mmap threshold (64-bit): at least

@@ -34,13 +34,16 @@ typedef struct source {
     uint64_t cycle; /* of its next packet                           */
 } source;
 
+typedef struct traffic traffic;
+
 typedef struct packet {
-    net_transfer t;
+    net_transfer t; /* first: the callbacks cast back */
+    traffic *tr;
     sim_time created;
     bool measured;
 } packet;
 
-typedef struct traffic {
+struct traffic {
     const machine_config *mc;
     const exp_traffic_opts *o;
     sim_engine *eng;
@@ -57,7 +60,7 @@ typedef struct traffic {
     size_t nlat, cap;
     pool packets;
     bool stop;
-} traffic;
+};
 
 /* The cycle of the source's next packet after `after` (or `end`). */
 static uint64_t next_packet(traffic *tr, source *s, uint64_t after) {
@@ -84,7 +87,7 @@ static void count_delivery(traffic *tr, sim_time created, sim_time at, bool meas
 /* The network delivered a packet (network-interface mode). */
 static void on_delivered(net_transfer *t, sim_time at) {
     packet *p = (packet *)t;
-    traffic *tr = t->ud;
+    traffic *tr = p->tr;
     count_delivery(tr, p->created, at, p->measured);
     pool_give(&tr->packets, p);
     if (tr->measured_delivered == tr->measured && at >= (sim_time)tr->w1 * tr->cycle)
@@ -118,7 +121,7 @@ static void ev_create(sim_engine *eng, void *arg, uint64_t data) {
     p->t.dst = exp_pattern_dest(tr->o, rank, next_random(&s->rng));
     p->t.bytes = tr->o->bytes;
     p->t.delivered = on_delivered;
-    p->t.ud = tr;
+    p->tr = tr;
     net_send(tr->n, &p->t);
     s->cycle = next_packet(tr, s, s->cycle + 1);
     if (s->cycle < tr->end) sim_schedule(eng, (sim_time)s->cycle * tr->cycle, ev_create, tr, data);

@@ -80,7 +80,8 @@ struct net_transfer {
     uint64_t bytes;        /* simulated payload bytes                  */
     net_done_fn injected;  /* tail of the last worm left the source    */
     net_done_fn delivered; /* tail of the last worm reached the dest.  */
-    void *ud;
+    /* (no user pointer: a caller embeds the transfer in its own record,
+     * a million of which a large mesh holds at once) */
     /* set by the network */
     sim_time start; /* when it was offered                      */
     sim_time injected_at, delivered_at;

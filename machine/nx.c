@@ -31,33 +31,40 @@ struct nx_msg {
     long type;
     bool sys; /* gsync's own; never matches user calls  */
     void *payload;
-    size_t host_bytes;
-    uint64_t sim_bytes;
-    nx_req *send_req;              /* completed at injection, if any         */
-    nx_msg *next;                  /* in a node's unexpected queue           */
-    nx_msg *live_prev, *live_next; /* every message not yet freed        */
-    uint64_t seq;                  /* for the observer (0 without one)       */
+    size_t host_bytes; /* the simulated bytes are xfer.bytes      */
+    nx_req *send_req;  /* completed at injection, if any         */
+    nx_msg *next;      /* in a node's unexpected queue           */
+    uint64_t seq;      /* for the observer (0 without one)       */
 };
+/* A large mesh holds millions of these at once: 144 bytes, not 192. */
+_Static_assert(sizeof(nx_msg) <= 144, "nx_msg grew past 144 bytes");
 
 enum { REQ_FREE = 0, REQ_SEND, REQ_RECV };
 
-/* The small fields first and together: 64 bytes, not 80 (a large mesh's
- * nodes hold hundreds of thousands of these at once). */
+/* 48 bytes: a large mesh's nodes hold millions of these at once (every
+ * isend's until its msgwait), so a send's and a receive's own fields
+ * share their space. */
 struct nx_req {
-    int kind;
-    int from; /* -1 any                                 */
-    int peer; /* for reports: destination of a send     */
+    unsigned char kind;
     bool done;
-    bool take;
+    bool take; /* receive: hand the payload over          */
     bool sys;
+    union {
+        int from; /* receive: -1 any                        */
+        int peer; /* send: its destination, for reports     */
+    };
     long type;
-    void *buf;
-    size_t maxbytes;
-    uint64_t sim_bytes;
-    nx_msg *msg;  /* receive: the matched message           */
-    nx_req *next; /* in the posted list                     */
+    union {
+        uint64_t sim_bytes; /* send, for reports                   */
+        struct {            /* receive                             */
+            void *buf;
+            size_t maxbytes;
+            nx_msg *msg;  /* the matched message                    */
+            nx_req *next; /* in the posted list                     */
+        };
+    };
 };
-_Static_assert(sizeof(nx_req) <= 64, "nx_req grew past 64 bytes");
+_Static_assert(sizeof(nx_req) <= 48, "nx_req grew past 48 bytes");
 
 /* A polling node touches its descriptor on every turn, and with hundreds
  * of nodes taking turns the descriptor is cold each time: what a turn uses
@@ -80,7 +87,7 @@ struct nx_node {
     nx_req *posted_head, *posted_tail;
     nx_req **ids; /* id - 1 -> request                      */
     long nids, ids_cap;
-    long *free_ids;
+    int32_t *free_ids; /* indices < ids_cap, which stays below 2^31 */
     long nfree;
     long info_type;
     int info_node;
@@ -103,7 +110,7 @@ struct machine {
     uint64_t ps_per_mc; /* exact ps of a thousandth cycle, or 0   */
     const char *labels[MAX_STATES];
     int nlabels;
-    nx_msg *live;
+    uint64_t live;          /* messages sent and not yet freed */
     pool msgs;              /* message records                        */
     pool reqs;              /* request records (ids)                  */
     quiet_tree quiet;       /* the nodes' quiet promises              */
@@ -167,20 +174,26 @@ static nx_msg *new_msg(machine *m) {
     return msg;
 }
 
-/* Unlink a message from the live list, free its payload and give the
- * record back to the pool. */
+/* Free a message's payload and give the record back to the pool; its
+ * machine pointer cleared marks it free (machine_destroy). */
 static void free_msg(machine *m, nx_msg *msg) {
-    if (msg->live_prev) msg->live_prev->live_next = msg->live_next;
-    else m->live = msg->live_next;
-    if (msg->live_next) msg->live_next->live_prev = msg->live_prev;
+    m->live--;
     free(msg->payload);
+    msg->m = NULL;
     pool_give(&m->msgs, msg);
+}
+
+/* pool_each's visit: the payload of a message still live. */
+static void free_live_payload(void *rec, void *ud) {
+    (void)ud;
+    nx_msg *msg = rec;
+    if (msg->m) free(msg->payload);
 }
 
 /* Free everything (nx.h). */
 void machine_destroy(machine *m) {
     if (!m) return;
-    while (m->live) free_msg(m, m->live);
+    pool_each(&m->msgs, free_live_payload, NULL);
     pool_free(&m->msgs);
     for (int i = 0; i < m->n; i++) {
         nx_node *n = &m->nodes[i];
@@ -325,8 +338,8 @@ void machine_set_run_ahead(machine *m, bool on) { m->no_run_ahead = !on; }
 
 /* Tell the observer (which must be set) about msg. */
 static void observe(machine *m, nx_event_kind kind, const nx_msg *msg, sim_time t) {
-    nx_event ev = {kind,      msg->seq,       msg->xfer.src, msg->xfer.dst,
-                   msg->type, msg->sim_bytes, msg->sys,      t};
+    nx_event ev = {kind,      msg->seq,        msg->xfer.src, msg->xfer.dst,
+                   msg->type, msg->xfer.bytes, msg->sys,      t};
     m->obs(m->obs_ud, &ev);
 }
 
@@ -409,8 +422,9 @@ static nx_req *alloc_req(nx_node *n, long *id) {
     } else {
         if (n->nids == n->ids_cap) {
             long cap = n->ids_cap ? n->ids_cap * 2 : 16;
+            if (cap > INT32_MAX) sim_no_memory("node %d's request ids", n->rank);
             nx_req **ids = realloc(n->ids, (size_t)cap * sizeof *ids);
-            long *fr = realloc(n->free_ids, (size_t)cap * sizeof *fr);
+            int32_t *fr = realloc(n->free_ids, (size_t)cap * sizeof *fr);
             if (!ids || !fr) sim_no_memory("node %d's request ids", n->rank);
             n->ids = ids;
             n->free_ids = fr;
@@ -435,7 +449,7 @@ static nx_req *lookup(nx_node *n, long id, const char *call) {
 /* Free an id (of a completed request) for reuse. */
 static void release_id(nx_node *n, long id) {
     n->ids[id - 1]->kind = REQ_FREE;
-    n->free_ids[n->nfree++] = id - 1;
+    n->free_ids[n->nfree++] = (int32_t)(id - 1);
 }
 
 /* Whether msg suits a receive of `type` (NX_ANY: any) from `from` (-1:
@@ -456,8 +470,8 @@ static nx_msg *find_unexpected(nx_node *n, long type, int from, bool sys, bool t
             else n->unexp_head = msg->next;
             if (n->unexp_tail == msg) n->unexp_tail = prev;
             if (!msg->sys) {
-                n->st.unexpected_bytes -= msg->sim_bytes;
-                n->st.mem_used -= msg->sim_bytes;
+                n->st.unexpected_bytes -= msg->xfer.bytes;
+                n->st.mem_used -= msg->xfer.bytes;
             }
         }
         return msg;
@@ -513,10 +527,10 @@ static void on_delivered(net_transfer *t, sim_time at) {
     else n->unexp_head = msg;
     n->unexp_tail = msg;
     if (!msg->sys) {
-        n->st.unexpected_bytes += msg->sim_bytes;
+        n->st.unexpected_bytes += msg->xfer.bytes;
         if (n->st.unexpected_bytes > n->st.unexpected_peak)
             n->st.unexpected_peak = n->st.unexpected_bytes;
-        mem_add(n, msg->sim_bytes, "unexpected messages");
+        mem_add(n, msg->xfer.bytes, "unexpected messages");
     }
 }
 
@@ -556,7 +570,7 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
     msg->type = type;
     msg->sys = sys;
     msg->host_bytes = host_bytes;
-    msg->sim_bytes = sim_bytes;
+    msg->xfer.bytes = sim_bytes;
     if (host_bytes) {
         if (flags & NX_GIVE) {
             msg->payload = buf;
@@ -568,9 +582,7 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
     } else if (flags & NX_GIVE) {
         free(buf);
     }
-    msg->live_next = m->live;
-    if (m->live) m->live->live_prev = msg;
-    m->live = msg;
+    m->live++;
 
     if (r) {
         r->kind = REQ_SEND;
@@ -585,7 +597,6 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
     msg->xfer.bytes = sim_bytes;
     msg->xfer.injected = on_injected;
     msg->xfer.delivered = on_delivered;
-    msg->xfer.ud = msg;
     if (sys) {
         n->st.sys_msgs++;
     } else {
@@ -655,13 +666,13 @@ static size_t complete_recv(nx_node *n, nx_msg *msg, void *buf, size_t maxbytes,
         free_msg(m, msg);
         return 0;
     }
-    nx_cpu(n, m->cfg.nx.recv_overhead + m->cfg.nx.recv_byte * msg->sim_bytes);
+    nx_cpu(n, m->cfg.nx.recv_overhead + m->cfg.nx.recv_byte * msg->xfer.bytes);
     n->info_type = msg->type;
     n->info_node = msg->xfer.src;
-    n->info_count = msg->sim_bytes;
+    n->info_count = msg->xfer.bytes;
     n->info_host = host;
     n->st.msgs_recv++;
-    n->st.bytes_recv += msg->sim_bytes;
+    n->st.bytes_recv += msg->xfer.bytes;
     if (take) {
         free(n->take_buf);
         n->take_buf = msg->payload;
@@ -824,11 +835,11 @@ int nx_iprobe(nx_node *n, long type) {
     if (sim_clock(n->proc) > sim_now(m->eng)) {
         sim_time q = quiet_min(&m->quiet);
         sim_time safe = q > SIM_NEVER - m->send_floor_ps ? SIM_NEVER : q + m->send_floor_ps;
-        bool ahead = !m->no_run_ahead && m->live == NULL && sim_run_ahead(n->proc, safe);
+        bool ahead = !m->no_run_ahead && m->live == 0 && sim_run_ahead(n->proc, safe);
         if (!ahead) sim_sync(n->proc);
     }
     /* with no message anywhere, none is waiting here either */
-    nx_msg *msg = m->live ? find_unexpected(n, type, -1, false, false) : NULL;
+    nx_msg *msg = m->live > 0 ? find_unexpected(n, type, -1, false, false) : NULL;
     n->st.nx_cpu_ps += cost;
     if (msg) {
         sim_charge(n->proc, cost);
@@ -836,7 +847,7 @@ int nx_iprobe(nx_node *n, long type) {
         if (n->m->obs) observe(n->m, NX_EV_PROBE, msg, sim_clock(n->proc));
         n->info_type = msg->type;
         n->info_node = msg->xfer.src;
-        n->info_count = msg->sim_bytes;
+        n->info_count = msg->xfer.bytes;
         n->info_host = msg->host_bytes;
         return 1;
     }

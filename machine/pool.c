@@ -12,6 +12,7 @@
 
 struct pool_block {
     pool_block *next;
+    size_t records; /* records it holds */
     /* the records follow, 16-byte aligned */
 };
 
@@ -40,6 +41,7 @@ void *pool_take(pool *p) {
         pool_block *b = malloc(HEADER + n * p->size);
         if (!b) return NULL;
         p->block_records = n;
+        b->records = n;
         b->next = p->blocks;
         p->blocks = b;
         p->next = (char *)b + HEADER;
@@ -54,6 +56,16 @@ void *pool_take(pool *p) {
 void pool_give(pool *p, void *rec) {
     *(void **)rec = p->free;
     p->free = rec;
+}
+
+/* See pool.h: the newest block up to its first unused record, the older
+ * ones whole (a block is used up before the next is taken). */
+void pool_each(pool *p, void (*visit)(void *rec, void *ud), void *ud) {
+    for (pool_block *b = p->blocks; b; b = b->next) {
+        char *rec = (char *)b + HEADER;
+        char *end = b == p->blocks ? p->next : rec + b->records * p->size;
+        for (; rec < end; rec += p->size) visit(rec, ud);
+    }
 }
 
 /* See pool.h. */

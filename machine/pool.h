@@ -32,6 +32,10 @@ void *pool_take(pool *p);
 /* Give a record of this pool back. */
 void pool_give(pool *p, void *rec);
 
+/* Call visit(rec, ud) for every record ever handed out, taken or given
+ * back (the caller marks which are which), in no particular order. */
+void pool_each(pool *p, void (*visit)(void *rec, void *ud), void *ud);
+
 /* Free every block; the pool is empty (and usable) afterwards. */
 void pool_free(pool *p);
 

@@ -68,20 +68,20 @@ Test(machine_mesh, ranks_rows_and_edges) {
 /* ---- a harness: transfers offered at given times ------------------- */
 
 typedef struct offer {
+    net_transfer t; /* first: the callbacks cast back */
     net *n;
-    net_transfer t;
     sim_time at;
     int delivered, injected;
 } offer;
 
 static void on_inj(net_transfer *t, sim_time at) {
-    offer *o = t->ud;
+    offer *o = (offer *)t;
     cr_assert_eq(at, t->injected_at);
     o->injected++;
 }
 
 static void on_del(net_transfer *t, sim_time at) {
-    offer *o = t->ud;
+    offer *o = (offer *)t;
     cr_assert_eq(at, t->delivered_at);
     cr_assert_eq(o->injected, 1, "delivered before injected");
     o->delivered++;
@@ -100,7 +100,6 @@ static void run_offers(sim_engine *eng, net *n, offer *o, int k) {
         o[i].n = n;
         o[i].t.injected = on_inj;
         o[i].t.delivered = on_del;
-        o[i].t.ud = &o[i];
         sim_schedule(eng, o[i].at, ev_offer, &o[i], 0);
     }
     cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
