@@ -85,7 +85,9 @@ struct nx_node {
     void *arg;
     sim_cond cond;
     nx_req *posted_head, *posted_tail;
-    nx_req **ids; /* id - 1 -> request                      */
+    sim_time lag_to; /* a sync skipped at this clock (skip_sync): where
+                        the node's code would be running, until settled */
+    nx_req **ids;    /* id - 1 -> request                      */
     long nids, ids_cap;
     int32_t *free_ids; /* indices < ids_cap, which stays below 2^31 */
     long nfree;
@@ -369,6 +371,25 @@ sim_time nx_clock(const nx_node *n) { return sim_clock(n->proc); }
 /* Bring the engine to the node's clock before looking at shared state. */
 static void catch_up(nx_node *n) {
     if (sim_clock(n->proc) > sim_now(n->m->eng)) sim_sync(n->proc);
+}
+
+/* Whether a call whose answer is already known (a request completed
+ * before now) may skip its catch_up: the node then runs on ahead of the
+ * engine, as under sim_run_ahead, and remembers where the skipped sync
+ * would have left it (settle). Not with observers, which see every call
+ * in time order, nor without run-ahead. */
+static bool skip_sync(nx_node *n) {
+    machine *m = n->m;
+    if (m->no_run_ahead || m->obs || !sim_run_ahead(n->proc, SIM_NEVER)) return false;
+    n->lag_to = sim_clock(n->proc);
+    return true;
+}
+
+/* Bring the engine to where a skipped sync would have left the node,
+ * before what other nodes' events can see at a time (its memory, which
+ * arrivals add to): done there, as without the skip. */
+static void settle(nx_node *n) {
+    if (n->lag_to > sim_now(n->m->eng)) sim_sync_to(n->proc, n->lag_to);
 }
 
 /* machine_mcycles_to_ps, without its 128-bit division when the clock
@@ -792,7 +813,7 @@ int nx_msgdone(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgdone");
     sim_time cost = machine_mcycles_to_ps(&n->m->cfg, n->m->cfg.nx.msgdone);
     n->st.msgdone_polls++;
-    catch_up(n);
+    if (!(r->done && skip_sync(n))) catch_up(n);
     if (r->done) {
         sim_charge(n->proc, cost);
         n->st.nx_cpu_ps += cost;
@@ -812,7 +833,7 @@ int nx_msgdone(nx_node *n, long id) {
 void nx_msgwait(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgwait");
     nx_cpu(n, n->m->cfg.nx.msgwait);
-    catch_up(n);
+    if (!(r->done && skip_sync(n))) catch_up(n);
     char why[96] = "", what[80];
     if (!r->done) { /* the text only matters to a wait */
         req_text(r, id, what, sizeof what);
@@ -957,6 +978,7 @@ void nx_set_state(nx_node *n, const char *label) {
 /* Declare bytes in use for `what`; returns whether the node still fits
  * (going above is recorded, not an error). */
 bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what) {
+    settle(n);
     n->declared += bytes;
     mem_add(n, bytes, what);
     return n->st.mem_used <= n->m->cfg.mem.node_bytes;
@@ -964,6 +986,7 @@ bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what) {
 
 /* Free declared bytes; aborts the run when releasing more than declared. */
 void nx_mem_release(nx_node *n, uint64_t bytes) {
+    settle(n);
     if (bytes > n->declared)
         sim_abort(n->proc,
                   "nx_mem_release: node %d releases %" PRIu64 " bytes, "

@@ -200,6 +200,22 @@ bool sim_run_ahead(sim_proc *p, sim_time safe_until) {
     return p->clock < safe_until && !p->poll_pending && !p->eng->hooked;
 }
 
+/* Yield until the engine reaches t <= the local clock, keeping the clock
+ * (a resumption sets it to the engine's). The rank is sim_sync's at t:
+ * the resumption band and the process's index, since t is after now. */
+void sim_sync_to(sim_proc *p, sim_time t) {
+    must_be_current(p, "sim_sync_to");
+    if (t <= p->eng->now) return;
+    if (t > p->clock)
+        sim_fatal("process '%s' synced to %lld ps, after its clock %lld ps", p->name, (long long)t,
+                  (long long)p->clock);
+    sim_time clock = p->clock;
+    p->state = SIM_P_SLEEPING;
+    sim_push_resume(p->eng, p, t, sim_ev_wake);
+    yield(p);
+    p->clock = clock;
+}
+
 /* Sleep until t (no-op if t <= local clock). */
 void sim_sleep_until(sim_proc *p, sim_time t) {
     must_be_current(p, "sim_sleep_until");

@@ -122,6 +122,11 @@ void sim_sync(sim_proc *p);
  * same simulated times: it must not schedule events or touch other
  * processes before its next sync. */
 bool sim_run_ahead(sim_proc *p, sim_time safe_until);
+/* [proc] Yield until the engine reaches t (no-op when t <= now; t must
+ * not be after the local clock), ranked as the sync at t that the process
+ * skipped under sim_run_ahead: what it does next happens at simulated time
+ * t, as it would have there, and its clock stays where it was. */
+void sim_sync_to(sim_proc *p, sim_time t);
 /* [proc] Sleep until absolute time t (no-op if t <= local clock). */
 void sim_sleep_until(sim_proc *p, sim_time t);
 /* [proc] A sync after a poll that found nothing: no progress was made.

@@ -590,3 +590,79 @@ Test(machine_quiet, a_message_received_ends_the_promise) {
     cr_assert_eq(machine_run(r.m, answers_at_once, NULL), SIM_DONE, "%s", sim_report(r.eng));
     done(&r);
 }
+
+/* ---- a skipped turn (skip_sync, settle) --------------------------- */
+
+typedef struct lag_log {
+    nx_stats st[3];
+    sim_time clock[3];
+} lag_log;
+
+/* Node 0 sends, computes past the send's injection, waits for it (done
+ * already: no turn needed), then declares memory while node 2's messages
+ * arrive into its memory as unexpected ones; the declaration must happen
+ * at the time it would have with the turn, or the peak moves. */
+static void lag_prog(nx_node *me, void *arg) {
+    lag_log *log = arg;
+    int r = nx_mynode(me);
+    char data[2000] = {0};
+    if (r == 0) {
+        long a = nx_isend(me, 3, data, 1000, 1);
+        long b = nx_isend(me, 3, data, 10, 1);
+        long c = nx_isend(me, 3, data, 10, 1);
+        long d = nx_isend(me, 3, data, 10, 1);
+        nx_charge_cycles(me, 1000 * 1000);  /* 25 ms: all four long injected */
+        nx_crecv(me, 9, data, sizeof data); /* a turn: the engine sees that */
+        nx_charge_cycles(me, 400 * 1000);   /* 10 ms more, past node 2's fourth */
+        nx_msgwait(me, a);                  /* no turn: the engine stays at 25 ms */
+        while (!nx_msgdone(me, b)) continue;
+        cr_assert(nx_mem_charge(me, 5000, "a test buffer")); /* at 35 ms, as with the turn */
+        nx_charge_cycles(me, 1000);
+        nx_mem_release(me, 5000);
+        nx_msgwait(me, c); /* no turn, twice: the crecv takes the one */
+        nx_msgwait(me, d);
+        for (int k = 1; k < 4; k++) nx_crecv(me, 9, data, sizeof data);
+    } else if (r == 1) {
+        for (int k = 0; k < 4; k++) nx_crecv(me, 3, data, sizeof data);
+    } else {
+        for (int k = 0; k < 4; k++) {
+            nx_csend(me, 9, data, sizeof data, 0);
+            nx_charge_cycles(me, 400 * 1000);
+        }
+    }
+    log->st[r] = *nx_node_stats(me);
+    log->clock[r] = nx_clock(me);
+}
+
+static uint64_t run_lag(lag_log *log, promise_mode mode) {
+    machine_config c = load_delta();
+    rig r = make(&c, 1, 3);
+    if (mode == NO_RUN_AHEAD) machine_set_run_ahead(r.m, false);
+    if (mode == HOOKED) {
+        sim_hooks h = {.state = quiet_state};
+        sim_set_hooks(r.eng, &h);
+    }
+    memset(log, 0, sizeof *log);
+    cr_assert_eq(machine_run(r.m, lag_prog, log), SIM_DONE, "%s", sim_report(r.eng));
+    uint64_t events = sim_events_executed(r.eng);
+    done(&r);
+    return events;
+}
+
+Test(machine_nx, a_wait_on_a_completed_send_skips_its_turn_and_changes_nothing) {
+    static lag_log ahead, turns, off;
+    uint64_t e_ahead = run_lag(&ahead, AHEAD);
+    uint64_t e_turns = run_lag(&turns, HOOKED);
+    uint64_t e_off = run_lag(&off, NO_RUN_AHEAD);
+    cr_assert_eq(memcmp(&ahead, &turns, sizeof ahead), 0, "the same stats and clocks");
+    cr_assert_eq(memcmp(&ahead, &off, sizeof ahead), 0);
+    /* declared where the skipped turn would have been, at 35 ms, the
+     * buffer overlaps node 2's second, third and fourth messages, waiting
+     * unexpected (declared at the engine's 25 ms, it would miss the
+     * fourth: where the skipped turn was matters) */
+    machine_config c = load_delta();
+    cr_assert_eq(ahead.st[0].mem_peak, c.mem.reserve_bytes + c.mem.program_bytes + 5000 + 3 * 2000,
+                 "peak %llu", (unsigned long long)ahead.st[0].mem_peak);
+    cr_assert_eq(e_off, e_turns);
+    cr_assert_lt(e_ahead, e_turns, "the waits took no turn");
+}

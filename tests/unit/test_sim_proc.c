@@ -584,3 +584,38 @@ Test(sim_proc, abort_stops_the_run) {
     cr_assert_lt(sim_now(eng), 1000);
     sim_destroy(eng);
 }
+
+/* ---- sim_sync_to: back to where a skipped sync would have been -------- */
+
+static char sync_to_order[64];
+
+static void mark_event(sim_engine *eng, void *arg, uint64_t data) {
+    (void)eng, (void)data;
+    strcat(sync_to_order, arg);
+}
+
+static void sync_to_proc(sim_proc *p, void *arg) {
+    (void)arg;
+    sim_engine *eng = sim_proc_engine(p);
+    sim_charge(p, 100); /* ran on to 100 without a turn (sim_run_ahead) */
+    sim_sync_to(p, 40);
+    cr_assert_eq(sim_now(eng), 40, "the engine at the skipped sync's time");
+    cr_assert_eq(sim_clock(p), 100, "the clock where it was");
+    strcat(sync_to_order, "p ");
+    sim_sync_to(p, 30); /* already past: no turn */
+    cr_assert_eq(sim_now(eng), 40);
+    sim_sync(p);
+    cr_assert_eq(sim_now(eng), 100);
+}
+
+Test(sim_proc, sync_to_resumes_at_the_skipped_time_and_keeps_the_clock) {
+    sync_to_order[0] = 0;
+    sim_engine *eng = sim_create(NULL);
+    sim_spawn(eng, "p", sync_to_proc, NULL, 0);
+    sim_schedule(eng, 40, mark_event, "e40 ", 0); /* earlier band: before p at 40 */
+    sim_schedule(eng, 60, mark_event, "e60 ", 0);
+    cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
+    cr_assert_str_eq(sync_to_order, "e40 p e60 ");
+    cr_assert_eq(sim_events_executed(eng), 5, "start, e40, the turn at 40, e60, the sync at 100");
+    sim_destroy(eng);
+}
