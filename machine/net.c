@@ -56,10 +56,11 @@ struct flow {
     int ring;                  /* entries of each worm's rings (a power of 2) */
     /* the XY route, worked out per step (route_at) rather than stored:
      * its channels are src's injection, |dc| hops along the row, |dr|
-     * along the column, dst's ejection */
-    int src, dst, ncol;     /* ncol = |dc|                               */
-    int col_step, row_step; /* +1 or -1 (rank steps: +-1, +-cols)      */
-    mesh_port col_port, row_port;
+     * along the column, dst's ejection, as slots (slot_of): the row's
+     * from slot h0 on, the column's from v0 on, in steps of +-1 */
+    int inj, ej, ncol;      /* slots of the end channels; ncol = |dc|   */
+    int h0, v0;             /* slots of the first hop of each leg        */
+    int col_step, row_step; /* +1 or -1                                  */
     worm *worms;
     flow *heap_prev, *heap_next; /* malloc()ed flows in flight       */
 };
@@ -119,13 +120,32 @@ struct net {
 
 static void process_grants(net *n);
 
-/* The id of channel k of f's route (what mesh_route lists). */
+/* Where channel (rank, port) lives in the tables: by port, and within a
+ * port by rank along the rows for the row ports, the injection and the
+ * ejection, and along the columns for the column ports. A worm then walks
+ * its channels and lanes in memory order on both legs of its route, one
+ * after the next, where ids (rank * ports + port) would put each hop on
+ * a line of its own, and a large mesh's tables are far bigger than the
+ * cache (host speed only: every figure is the same). */
+static inline int slot_at(const mesh *m, int rank, mesh_port port) {
+    int nodes = mesh_nodes(m);
+    if (port == MESH_SOUTH || port == MESH_NORTH)
+        return (int)port * nodes + mesh_col(m, rank) * m->rows + mesh_row(m, rank);
+    return (int)port * nodes + rank;
+}
+
+/* The slot of channel id (mesh_channel's numbering). */
+static inline int slot_of(const mesh *m, int id) {
+    return slot_at(m, id / MESH_NPORTS, (mesh_port)(id % MESH_NPORTS));
+}
+
+/* The slot of channel k of f's route (what mesh_route lists). */
 static inline int route_at(const flow *f, int k) {
-    if (k == 0) return mesh_channel(f->src, MESH_INJECT);
-    if (k == f->len - 1) return mesh_channel(f->dst, MESH_EJECT);
+    if (k == 0) return f->inj;
+    if (k == f->len - 1) return f->ej;
     int h = k - 1;
-    if (h < f->ncol) return mesh_channel(f->src + h * f->col_step, f->col_port);
-    return mesh_channel(f->dst - (f->len - 2 - h) * f->row_step, f->row_port);
+    if (h < f->ncol) return f->h0 + h * f->col_step;
+    return f->v0 + (h - f->ncol) * f->row_step;
 }
 
 /* Build the channel table for the partition. */
@@ -677,15 +697,18 @@ void net_send(net *n, net_transfer *t) {
     f->buffer_ps = machine_stream_ps(n->cfg.net.flit_bytes * n->cfg.net.buffer_flits, f->stream_bw);
     f->injected_max = f->delivered_max = 0;
     f->to_inject = f->to_deliver = count;
-    int dc = mesh_col(&n->m, t->dst) - mesh_col(&n->m, t->src);
-    int dr = mesh_row(&n->m, t->dst) - mesh_row(&n->m, t->src);
-    f->src = t->src;
-    f->dst = t->dst;
+    const mesh *m = &n->m;
+    int dc = mesh_col(m, t->dst) - mesh_col(m, t->src);
+    int dr = mesh_row(m, t->dst) - mesh_row(m, t->src);
+    f->inj = slot_at(m, t->src, MESH_INJECT);
+    f->ej = slot_at(m, t->dst, MESH_EJECT);
     f->ncol = dc < 0 ? -dc : dc;
     f->col_step = dc < 0 ? -1 : 1;
-    f->col_port = dc < 0 ? MESH_WEST : MESH_EAST;
-    f->row_step = dr < 0 ? -n->m.cols : n->m.cols;
-    f->row_port = dr < 0 ? MESH_NORTH : MESH_SOUTH;
+    f->row_step = dr < 0 ? -1 : 1;
+    f->h0 = slot_at(m, t->src, dc < 0 ? MESH_WEST : MESH_EAST);
+    /* the column leg starts where the row leg ends: src's row, dst's column */
+    f->v0 = slot_at(m, mesh_rank(m, mesh_row(m, t->src), mesh_col(m, t->dst)),
+                    dr < 0 ? MESH_NORTH : MESH_SOUTH);
 
     t->start = sim_now(n->eng);
     t->hops = hops;
@@ -717,6 +740,6 @@ void net_send(net *n, net_transfer *t) {
 }
 
 const mesh *net_mesh(const net *n) { return &n->m; }
-const net_channel_stats *net_channel(const net *n, int id) { return &n->ch[id].st; }
+const net_channel_stats *net_channel(const net *n, int id) { return &n->ch[slot_of(&n->m, id)].st; }
 const net_totals *net_stats(const net *n) { return &n->tot; }
 uint64_t net_in_flight(const net *n) { return n->in_flight; }

@@ -42,6 +42,17 @@ void sim_ctx_make(sim_ctx *c, void *stack_lo, size_t size, sim_ctx_entry entry, 
  * by the time anyone looks at it again. Never returns. */
 _Noreturn void sim_ctx_exit(sim_ctx *from, sim_ctx *to);
 
+/* Where a suspended context's saved registers are (a cache hint; NULL
+ * when the back end does not say). */
+static inline const void *sim_ctx_saved_sp(const sim_ctx *c) {
+#if SIM_CTX_ASM
+    return c->sp;
+#else
+    (void)c;
+    return NULL;
+#endif
+}
+
 /* The back end's name: "x86_64", "aarch64" or "ucontext". */
 const char *sim_ctx_backend(void);
 

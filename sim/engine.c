@@ -274,7 +274,7 @@ sim_status sim_run(sim_engine *eng) {
             st = SIM_TIME_LIMIT;
             break;
         }
-        sim_event_fn fn = q->slots[k->slot].fn;
+        sim_event_fn fn = k->fn;
         if (fn == sim_ev_poll) {
             if (t - eng->last_progress > window) {
                 st = SIM_LIVELOCK;
@@ -293,6 +293,20 @@ sim_status sim_run(sim_engine *eng) {
         void *arg;
         uint64_t data;
         sim_queue_pop(q, &fn, &arg, &data);
+        /* the next event, when it resumes a process: its saved registers
+         * and the frames above them are far from the cache (hundreds of
+         * stacks take turns); fetched while this event runs */
+        const sim_qkey *next = sim_queue_top(q);
+        if (next && (next->fn == sim_ev_wake || next->fn == sim_ev_poll)) {
+            const char *sp = (const char *)(uintptr_t)next->data;
+            if (sp) {
+                __builtin_prefetch(sp - 64);
+                __builtin_prefetch(sp);
+                __builtin_prefetch(sp + 64);
+                __builtin_prefetch(sp + 128);
+            }
+            __builtin_prefetch(next->arg);
+        }
         eng->now = t;
         eng->executed++;
         fn(eng, arg, data);

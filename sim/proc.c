@@ -147,7 +147,7 @@ sim_proc *sim_spawn(sim_engine *eng, const char *name, sim_proc_fn body, void *a
     }
     p->index = eng->nprocs;
     eng->procs[eng->nprocs++] = p;
-    sim_push_resume(eng, p, start, sim_ev_start);
+    sim_push_resume(eng, p, start, sim_ev_start, NULL);
     return p;
 }
 
@@ -185,10 +185,10 @@ void sim_sync(sim_proc *p) {
         /* nothing but fruitless polls since the last one: still polling */
         p->poll_pending = false;
         p->state = SIM_P_POLLING;
-        sim_push_resume(p->eng, p, p->clock, sim_ev_poll);
+        sim_push_resume(p->eng, p, p->clock, sim_ev_poll, __builtin_frame_address(0));
     } else {
         p->state = SIM_P_SLEEPING;
-        sim_push_resume(p->eng, p, p->clock, sim_ev_wake);
+        sim_push_resume(p->eng, p, p->clock, sim_ev_wake, __builtin_frame_address(0));
     }
     yield(p);
 }
@@ -211,7 +211,7 @@ void sim_sync_to(sim_proc *p, sim_time t) {
                   (long long)p->clock);
     sim_time clock = p->clock;
     p->state = SIM_P_SLEEPING;
-    sim_push_resume(p->eng, p, t, sim_ev_wake);
+    sim_push_resume(p->eng, p, t, sim_ev_wake, __builtin_frame_address(0));
     yield(p);
     p->clock = clock;
 }
@@ -230,7 +230,7 @@ void sim_poll_yield(sim_proc *p, sim_time dt, const char *why) {
     sim_charge(p, dt);
     copy_why(p, why);
     p->state = SIM_P_POLLING;
-    sim_push_resume(p->eng, p, p->clock, sim_ev_poll);
+    sim_push_resume(p->eng, p, p->clock, sim_ev_poll, __builtin_frame_address(0));
     yield(p);
 }
 
@@ -334,7 +334,9 @@ bool sim_wait(sim_proc *p, sim_cond *c, sim_time deadline, const char *why) {
     p->cond = c;
     p->signalled = false;
     cond_append(c, p);
-    p->timeout = deadline == SIM_NEVER ? 0 : sim_push_resume(eng, p, deadline, ev_timeout);
+    p->timeout = deadline == SIM_NEVER
+                     ? 0
+                     : sim_push_resume(eng, p, deadline, ev_timeout, __builtin_frame_address(0));
     if (__builtin_expect(eng->hooks.block != NULL, 0))
         eng->hooks.block(eng->hooks.ud, p, p->clock, p->why);
     yield(p);
@@ -353,7 +355,7 @@ static void wake_waiter(sim_engine *eng, sim_cond *c, sim_proc *p) {
         p->timeout = 0;
     }
     p->state = SIM_P_WAKING;
-    sim_push_resume(eng, p, eng->now, sim_ev_wake);
+    sim_push_resume(eng, p, eng->now, sim_ev_wake, sim_ctx_saved_sp(&p->ctx));
 }
 
 /* Wake every waiter, first come first woken. */

@@ -147,10 +147,8 @@ sim_event_id sim_queue_push_ranked(sim_queue *q, sim_time t, uint64_t rank, sim_
     uint32_t s = slot_alloc(q);
     sim_qslot *sl = &q->slots[s];
     sl->fn = fn;
-    sl->arg = arg;
-    sl->data = data;
     if (__builtin_expect(t < q->base, 0)) rebase(q, t);
-    sim_qkey k = {.t = t, .seq = rank, .slot = s, .pad_ = 0};
+    sim_qkey k = {.t = t, .seq = rank, .slot = s, .pad_ = 0, .fn = fn, .arg = arg, .data = data};
     int b = bucket_of(q->base, t);
     if (b) append(q, b, k);
     else insert_ranked(q, k);
@@ -220,6 +218,7 @@ static bool refill(sim_queue *q) {
 const sim_qkey *sim_queue_top(sim_queue *q) {
     for (;;) {
         sim_qbucket *b0 = &q->bucket[0];
+        if (!q->dead && q->head0 < b0->n) return &b0->key[q->head0]; /* no key is dead */
         while (q->head0 < b0->n) {
             uint32_t s = b0->key[q->head0].slot;
             if (q->slots[s].fn) return &b0->key[q->head0];
@@ -234,12 +233,11 @@ const sim_qkey *sim_queue_top(sim_queue *q) {
 
 /* Remove the top (live) key, returning its payload. */
 void sim_queue_pop(sim_queue *q, sim_event_fn *fn, void **arg, uint64_t *data) {
-    uint32_t s = q->bucket[0].key[q->head0].slot;
-    sim_qslot *sl = &q->slots[s];
-    *fn = sl->fn;
-    *arg = sl->arg;
-    *data = sl->data;
-    slot_release(q, s);
+    const sim_qkey *k = &q->bucket[0].key[q->head0];
+    *fn = k->fn;
+    *arg = k->arg;
+    *data = k->data;
+    slot_release(q, k->slot);
     q->head0++;
     q->n--;
     /* a long instant (keys pushed at the current time while others are

@@ -3,11 +3,11 @@
  * Order: (time, rank). The rank is the caller's tie word (the engine's
  * tie rule, sim_int.h); sim_queue_push ranks by insertion sequence, so
  * events at equal times run in the order they were scheduled. Keys
- * (time, rank, slot) sit in buckets by how far their time is from the
- * last minimum's (queue.c); the payload (fn, arg, data) lives in a slot
- * table, which is also what cancellation marks: a cancelled event stays
- * in its bucket until it is met (or until dead entries outnumber live
- * ones, when every bucket is swept), so cancel is O(1).
+ * (time, rank, slot, and the payload fn, arg, data) sit in buckets by
+ * how far their time is from the last minimum's (queue.c); a slot table
+ * marks which are live, which is what cancellation clears: a cancelled
+ * event stays in its bucket until it is met (or until dead entries
+ * outnumber live ones, when every bucket is swept), so cancel is O(1).
  *
  * A radix heap wants keys pushed no earlier than the last minimum's time,
  * which the engine guarantees between a pop and the next top (nothing is
@@ -27,18 +27,23 @@
 
 #define SIM_QUEUE_BUCKETS 65 /* bucket 0: the last minimum's time */
 
+/* A key carries its event's payload: the loop reads the next event from
+ * the bucket it sits in, in order, and only looks at the slot table (a
+ * line out of the cache for every event) while cancelled events are
+ * pending. */
 typedef struct sim_qkey {
     sim_time t;
     uint64_t seq; /* the rank: tie order at equal times */
     uint32_t slot;
     uint32_t pad_;
+    sim_event_fn fn;
+    void *arg;
+    uint64_t data;
 } sim_qkey;
 
 typedef struct sim_qslot {
     sim_event_fn fn; /* NULL: cancelled (or free) */
-    void *arg;
-    uint64_t data;
-    uint32_t gen; /* bumped whenever the slot is freed */
+    uint32_t gen;    /* bumped whenever the slot is freed */
     uint32_t next_free;
 } sim_qslot;
 

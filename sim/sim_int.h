@@ -97,10 +97,14 @@ static inline uint64_t sim_rank_resume(sim_engine *eng, const sim_proc *p, sim_t
                         : SIM_RANK_SAME | sim_queue_next_seq(&eng->q);
 }
 
-/* Schedule process p's resumption fn at t. */
+/* Schedule process p's resumption fn at t. `stack` is where p's saved
+ * registers will be found (an address near its stack pointer; 0: not
+ * known): the loop fetches it into the cache one event ahead (a hint
+ * only: resumption events read nothing else of their data). */
 static inline sim_event_id sim_push_resume(sim_engine *eng, sim_proc *p, sim_time t,
-                                           sim_event_fn fn) {
-    return sim_queue_push_ranked(&eng->q, t, sim_rank_resume(eng, p, t), fn, p, 0);
+                                           sim_event_fn fn, const void *stack) {
+    return sim_queue_push_ranked(&eng->q, t, sim_rank_resume(eng, p, t), fn, p,
+                                 (uint64_t)(uintptr_t)stack);
 }
 
 /* What a process waits or polls for, for reports. */
