@@ -37,8 +37,7 @@ typedef struct source {
 typedef struct traffic traffic;
 
 typedef struct packet {
-    net_transfer t; /* first: the callbacks cast back */
-    traffic *tr;
+    net_transfer t; /* first: the callback casts back */
     sim_time created;
     bool measured;
 } packet;
@@ -85,9 +84,9 @@ static void count_delivery(traffic *tr, sim_time created, sim_time at, bool meas
 }
 
 /* The network delivered a packet (network-interface mode). */
-static void on_delivered(net_transfer *t, sim_time at) {
+static void on_delivered(net_transfer *t, sim_time at, void *owner) {
     packet *p = (packet *)t;
-    traffic *tr = p->tr;
+    traffic *tr = owner;
     count_delivery(tr, p->created, at, p->measured);
     pool_give(&tr->packets, p);
     if (tr->measured_delivered == tr->measured && at >= (sim_time)tr->w1 * tr->cycle)
@@ -120,8 +119,6 @@ static void ev_create(sim_engine *eng, void *arg, uint64_t data) {
     p->t.src = rank;
     p->t.dst = exp_pattern_dest(tr->o, rank, next_random(&s->rng));
     p->t.bytes = tr->o->bytes;
-    p->t.delivered = on_delivered;
-    p->tr = tr;
     net_send(tr->n, &p->t);
     s->cycle = next_packet(tr, s, s->cycle + 1);
     if (s->cycle < tr->end) sim_schedule(eng, (sim_time)s->cycle * tr->cycle, ev_create, tr, data);
@@ -283,6 +280,7 @@ int exp_traffic_run(const machine_config *mc, const exp_traffic_opts *o, double 
     if (!tr.eng) sim_no_memory("an engine");
     if (!o->nx) {
         tr.n = net_create(tr.eng, mc, o->rows, o->cols);
+        if (tr.n) net_set_callbacks(tr.n, NULL, on_delivered, &tr);
         if (!tr.n) {
             snprintf(err, errlen, "cannot build a %dx%d network", o->rows, o->cols);
             rc = -1;

@@ -79,11 +79,18 @@ typedef struct lane {
                           drainer (-1: none)                         */
 } lane;
 
+/* A channel with its first lane: one record of two cache lines, since
+ * every step reads both (a large mesh's tables are far bigger than the
+ * cache, and a worm walks them in order: slot_at); further lanes, when
+ * there are any, in a table of their own. */
 typedef struct channel {
     worm *wait_head, *wait_tail;
     sim_time link_free_at; /* the last released tail passed then     */
     net_channel_stats st;
+    lane lane0;
+    char pad_[128 - 3 * 8 - sizeof(net_channel_stats) - sizeof(lane)];
 } channel;
+_Static_assert(sizeof(channel) == 128, "a channel is two cache lines");
 
 /* The idle-network time of a transfer depends on its hops and bytes
  * alone: net_send remembers the last few in a direct-mapped table of this
@@ -103,11 +110,13 @@ typedef struct idle_memo {
 
 struct net {
     sim_engine *eng;
+    net_done_fn on_injected, on_delivered; /* net_set_callbacks */
+    void *owner;
     machine_config cfg;
     mesh m;
     int lanes_per; /* virtual channels per channel              */
     channel *ch;
-    lane *lanes; /* lanes_per per channel                     */
+    lane *lanes; /* lanes_per - 1 per channel: those after lane0 */
     worm *grant_head, *grant_tail;
     bool granting;
     net_totals tot;
@@ -159,17 +168,27 @@ net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) 
     n->m = (mesh){rows, cols};
     n->lanes_per = cfg->net.virtual_channels;
     size_t nch = (size_t)mesh_channels(&n->m);
-    n->ch = calloc(nch, sizeof *n->ch);
-    n->lanes = calloc(nch * (size_t)n->lanes_per, sizeof *n->lanes);
+    n->ch = aligned_alloc(64, nch * sizeof *n->ch);
+    size_t extra = nch * (size_t)(n->lanes_per - 1);
+    n->lanes = calloc(extra ? extra : 1, sizeof *n->lanes);
     if (!n->ch || !n->lanes) {
         free(n->ch);
         free(n->lanes);
         free(n);
         return NULL;
     }
-    for (size_t i = 0; i < nch * (size_t)n->lanes_per; i++) n->lanes[i].pending = -1;
+    memset(n->ch, 0, nch * sizeof *n->ch);
+    for (size_t i = 0; i < nch; i++) n->ch[i].lane0.pending = -1;
+    for (size_t i = 0; i < extra; i++) n->lanes[i].pending = -1;
     for (int i = 0; i < IDLE_MEMO; i++) n->idle[i].hops = -1;
     return n;
+}
+
+/* See net.h. */
+void net_set_callbacks(net *n, net_done_fn injected, net_done_fn delivered, void *owner) {
+    n->on_injected = injected;
+    n->on_delivered = delivered;
+    n->owner = owner;
 }
 
 /* Free everything, flows still in flight too (the engine that still
@@ -206,7 +225,8 @@ static void queue_grant(net *n, worm *w) {
 
 /* Lane v of channel id. */
 static lane *lane_of(net *n, int id, int v) {
-    return &n->lanes[(size_t)id * (size_t)n->lanes_per + (size_t)v];
+    if (v == 0) return &n->ch[id].lane0;
+    return &n->lanes[(size_t)id * (size_t)(n->lanes_per - 1) + (size_t)(v - 1)];
 }
 
 /* Give lane v of channel c to worm w from time `at`: it drains the
@@ -231,12 +251,14 @@ static void request(net *n, worm *w, sim_time at) {
     channel *c = &n->ch[route_at(w->f, w->k)];
     w->req_at = at;
     if (!c->wait_head) {
-        const lane *ls = &n->lanes[(size_t)(c - n->ch) * (size_t)n->lanes_per];
-        int best = -1;
-        for (int v = 0; v < n->lanes_per; v++)
-            if (!ls[v].holder && (best < 0 || ls[v].free_at < ls[best].free_at)) best = v;
+        int id = (int)(c - n->ch), best = -1;
+        sim_time best_at = 0;
+        for (int v = 0; v < n->lanes_per; v++) {
+            const lane *l = lane_of(n, id, v);
+            if (!l->holder && (best < 0 || l->free_at < best_at)) best = v, best_at = l->free_at;
+        }
         if (best >= 0) {
-            sim_time f = ls[best].free_at;
+            sim_time f = best_at;
             take(n, c, best, w, f > w->req_at ? f : w->req_at);
             return;
         }
@@ -284,9 +306,9 @@ static void step(net *n, worm *w, sim_time q) {
 /* Event: the last tail left the source. */
 static void ev_injected(sim_engine *eng, void *arg, uint64_t data) {
     (void)eng;
-    (void)arg;
+    net *n = arg;
     net_transfer *t = (net_transfer *)(uintptr_t)data;
-    if (t->injected) t->injected(t, t->injected_at);
+    if (n->on_injected) n->on_injected(t, t->injected_at, n->owner);
 }
 
 /* Bytes of one worm's part of a flow with rings of `ring` entries. */
@@ -366,7 +388,7 @@ static void ev_delivered(sim_engine *eng, void *arg, uint64_t data) {
     net *n = arg;
     net_transfer *t = (net_transfer *)(uintptr_t)data;
     n->in_flight--;
-    if (t->delivered) t->delivered(t, t->delivered_at);
+    if (n->on_delivered) n->on_delivered(t, t->delivered_at, n->owner);
 }
 
 /* The window's term for T_j: the latest time the tail can leave channel

@@ -71,17 +71,17 @@
 typedef struct net net;
 typedef struct net_transfer net_transfer;
 
-/* Called from an event at the time it happened. */
-typedef void (*net_done_fn)(net_transfer *t, sim_time at);
+/* Called from an event at the time it happened, with the owner given to
+ * net_set_callbacks. */
+typedef void (*net_done_fn)(net_transfer *t, sim_time at, void *owner);
 
+/* (No callbacks and no user pointer per transfer: the network has one
+ * pair for all, and a caller embeds the transfer in its own record, a
+ * million of which a large mesh holds at once.) */
 struct net_transfer {
     /* set by the caller before net_send */
     int src, dst;
-    uint64_t bytes;        /* simulated payload bytes                  */
-    net_done_fn injected;  /* tail of the last worm left the source    */
-    net_done_fn delivered; /* tail of the last worm reached the dest.  */
-    /* (no user pointer: a caller embeds the transfer in its own record,
-     * a million of which a large mesh holds at once) */
+    uint64_t bytes; /* simulated payload bytes                  */
     /* set by the network */
     sim_time start; /* when it was offered                      */
     sim_time injected_at, delivered_at;
@@ -107,6 +107,10 @@ typedef struct net_totals {
 net *net_create(sim_engine *eng, const machine_config *cfg, int rows, int cols);
 /* Free the network; transfers still in flight are dropped. */
 void net_destroy(net *n);
+/* What the network calls for every transfer: `injected` when the tail of
+ * its last worm has left the source, `delivered` when it has reached the
+ * destination (either may be NULL: nothing called). */
+void net_set_callbacks(net *n, net_done_fn injected, net_done_fn delivered, void *owner);
 
 /* Offer a transfer at the engine's current time (a process must have
  * synced first). t must stay valid until its delivered callback. */

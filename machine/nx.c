@@ -27,17 +27,17 @@ enum { TAG_UP = 0, TAG_DOWN = 1 }; /* gsync's message kinds */
 
 struct nx_msg {
     net_transfer xfer; /* first: the callbacks cast back         */
-    machine *m;
     long type;
-    bool sys; /* gsync's own; never matches user calls  */
+    bool sys;  /* gsync's own; never matches user calls  */
+    bool live; /* taken and not yet freed (machine_destroy) */
     void *payload;
     size_t host_bytes; /* the simulated bytes are xfer.bytes      */
     nx_req *send_req;  /* completed at injection, if any         */
     nx_msg *next;      /* in a node's unexpected queue           */
     uint64_t seq;      /* for the observer (0 without one)       */
 };
-/* A large mesh holds millions of these at once: 144 bytes, not 192. */
-_Static_assert(sizeof(nx_msg) <= 144, "nx_msg grew past 144 bytes");
+/* A large mesh holds millions of these at once: 128 bytes, not 192. */
+_Static_assert(sizeof(nx_msg) <= 128, "nx_msg grew past 128 bytes");
 
 enum { REQ_FREE = 0, REQ_SEND, REQ_RECV };
 
@@ -126,6 +126,10 @@ struct machine {
 
 /* ---- machine -------------------------------------------------------- */
 
+/* The network's callbacks (below). */
+static void on_injected(net_transfer *t, sim_time at, void *owner);
+static void on_delivered(net_transfer *t, sim_time at, void *owner);
+
 /* Allocate the nodes and the network (nx.h). */
 machine *machine_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) {
     if (rows < 1 || cols < 1 || (uint64_t)rows * (uint64_t)cols > MACHINE_MAX_NODES) return NULL;
@@ -139,6 +143,7 @@ machine *machine_create(sim_engine *eng, const machine_config *cfg, int rows, in
                      : 0;
     m->ps_per_mc = d && 1000000000000ull % d == 0 ? 1000000000000ull / d : 0;
     m->net = net_create(eng, cfg, rows, cols);
+    if (m->net) net_set_callbacks(m->net, on_injected, on_delivered, m);
     m->n = rows * cols;
     pool_init(&m->msgs, sizeof(nx_msg));
     pool_init(&m->reqs, sizeof(nx_req));
@@ -181,7 +186,7 @@ static nx_msg *new_msg(machine *m) {
 static void free_msg(machine *m, nx_msg *msg) {
     m->live--;
     free(msg->payload);
-    msg->m = NULL;
+    msg->live = false;
     pool_give(&m->msgs, msg);
 }
 
@@ -189,7 +194,7 @@ static void free_msg(machine *m, nx_msg *msg) {
 static void free_live_payload(void *rec, void *ud) {
     (void)ud;
     nx_msg *msg = rec;
-    if (msg->m) free(msg->payload);
+    if (msg->live) free(msg->payload);
 }
 
 /* Free everything (nx.h). */
@@ -511,22 +516,23 @@ static void post(nx_node *n, nx_req *r) {
 /* ---- network callbacks (events) ------------------------------------- */
 
 /* The last byte left the sender: a csend returns, an isend completes. */
-static void on_injected(net_transfer *t, sim_time at) {
+static void on_injected(net_transfer *t, sim_time at, void *owner) {
     (void)at;
+    machine *m = owner;
     nx_msg *msg = (nx_msg *)t;
     nx_req *r = msg->send_req;
     msg->send_req = NULL;
     if (r) {
         r->done = true;
-        sim_signal_all(msg->m->eng, &msg->m->nodes[t->src].cond);
+        sim_signal_all(m->eng, &m->nodes[t->src].cond);
     }
 }
 
 /* The message is at the receiver: hand it to the first matching posted
  * receive, or queue it as unexpected (counted in memory). */
-static void on_delivered(net_transfer *t, sim_time at) {
+static void on_delivered(net_transfer *t, sim_time at, void *owner) {
     nx_msg *msg = (nx_msg *)t;
-    machine *m = msg->m;
+    machine *m = owner;
     nx_node *n = &m->nodes[t->dst];
     m->nodes[t->src].st.contention_ps += at - t->start - t->ideal_ps;
     /* a promise holds only until a message reaches the node */
@@ -587,7 +593,7 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
 
     nx_msg *msg = new_msg(m);
     if (!msg) sim_no_memory("a message of node %d", n->rank);
-    msg->m = m;
+    msg->live = true;
     msg->type = type;
     msg->sys = sys;
     msg->host_bytes = host_bytes;
@@ -616,8 +622,6 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
     msg->xfer.src = n->rank;
     msg->xfer.dst = dest;
     msg->xfer.bytes = sim_bytes;
-    msg->xfer.injected = on_injected;
-    msg->xfer.delivered = on_delivered;
     if (sys) {
         n->st.sys_msgs++;
     } else {

@@ -74,13 +74,15 @@ typedef struct offer {
     int delivered, injected;
 } offer;
 
-static void on_inj(net_transfer *t, sim_time at) {
+static void on_inj(net_transfer *t, sim_time at, void *owner) {
+    (void)owner;
     offer *o = (offer *)t;
     cr_assert_eq(at, t->injected_at);
     o->injected++;
 }
 
-static void on_del(net_transfer *t, sim_time at) {
+static void on_del(net_transfer *t, sim_time at, void *owner) {
+    (void)owner;
     offer *o = (offer *)t;
     cr_assert_eq(at, t->delivered_at);
     cr_assert_eq(o->injected, 1, "delivered before injected");
@@ -96,10 +98,9 @@ static void ev_offer(sim_engine *eng, void *arg, uint64_t data) {
 
 /* Offer transfers o[0..k) (src, dst, bytes, at set) and run to the end. */
 static void run_offers(sim_engine *eng, net *n, offer *o, int k) {
+    net_set_callbacks(n, on_inj, on_del, NULL);
     for (int i = 0; i < k; i++) {
         o[i].n = n;
-        o[i].t.injected = on_inj;
-        o[i].t.delivered = on_del;
         sim_schedule(eng, o[i].at, ev_offer, &o[i], 0);
     }
     cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
