@@ -28,8 +28,9 @@ enum { TAG_UP = 0, TAG_DOWN = 1 }; /* gsync's message kinds */
 struct nx_msg {
     net_transfer xfer; /* first: the callbacks cast back         */
     long type;
-    bool sys;  /* gsync's own; never matches user calls  */
-    bool live; /* taken and not yet freed (machine_destroy) */
+    bool sys;        /* gsync's own; never matches user calls  */
+    bool live;       /* taken and not yet freed (machine_destroy) */
+    int32_t send_id; /* the isend's id (0: csend, gsync)       */
     void *payload;
     size_t host_bytes; /* the simulated bytes are xfer.bytes      */
     nx_req *send_req;  /* completed at injection, if any         */
@@ -85,9 +86,11 @@ struct nx_node {
     void *arg;
     sim_cond cond;
     nx_req *posted_head, *posted_tail;
-    sim_time lag_to; /* a sync skipped at this clock (skip_sync): where
-                        the node's code would be running, until settled */
-    nx_req **ids;    /* id - 1 -> request                      */
+    sim_time lag_to;    /* a sync skipped at this clock (skip_sync): where
+                           the node's code would be running, until settled */
+    nx_req **ids;       /* id - 1 -> request (NULL: free; &completed_send:
+                           a send done, its record given back)     */
+    const nx_req *held; /* the request msgwait/msgdone is in, kept whole */
     long nids, ids_cap;
     int32_t *free_ids; /* indices < ids_cap, which stays below 2^31 */
     long nfree;
@@ -440,11 +443,21 @@ static const char *type_text(long type, char *buf, size_t len) {
 
 /* ---- requests and ids ----------------------------------------------- */
 
+/* What the id of an isend maps to once the send is done and nobody holds
+ * its request: the record goes back to the pool at injection, since a
+ * frame's sends are waited for only at its end, and a large mesh would
+ * hold millions of them (never written: release_id leaves it alone). */
+static nx_req completed_send = {.kind = REQ_SEND, .done = true};
+
 /* A fresh request with an id (> 0). */
 static nx_req *alloc_req(nx_node *n, long *id) {
     long k;
     if (n->nfree) {
         k = n->free_ids[--n->nfree];
+        if (!n->ids[k]) {
+            n->ids[k] = pool_take(&n->m->reqs);
+            if (!n->ids[k]) sim_no_memory("node %d's requests", n->rank);
+        }
     } else {
         if (n->nids == n->ids_cap) {
             long cap = n->ids_cap ? n->ids_cap * 2 : 16;
@@ -467,14 +480,15 @@ static nx_req *alloc_req(nx_node *n, long *id) {
 
 /* The request of an id, or abort the run for an id not in use. */
 static nx_req *lookup(nx_node *n, long id, const char *call) {
-    if (id < 1 || id > n->nids || n->ids[id - 1]->kind == REQ_FREE)
+    if (id < 1 || id > n->nids || !n->ids[id - 1] || n->ids[id - 1]->kind == REQ_FREE)
         sim_abort(n->proc, "%s: node %d has no message id %ld", call, n->rank, id);
     return n->ids[id - 1];
 }
 
 /* Free an id (of a completed request) for reuse. */
 static void release_id(nx_node *n, long id) {
-    n->ids[id - 1]->kind = REQ_FREE;
+    if (n->ids[id - 1] == &completed_send) n->ids[id - 1] = NULL; /* no record */
+    else n->ids[id - 1]->kind = REQ_FREE;
     n->free_ids[n->nfree++] = (int32_t)(id - 1);
 }
 
@@ -524,7 +538,12 @@ static void on_injected(net_transfer *t, sim_time at, void *owner) {
     msg->send_req = NULL;
     if (r) {
         r->done = true;
-        sim_signal_all(m->eng, &m->nodes[t->src].cond);
+        nx_node *n = &m->nodes[t->src];
+        if (msg->send_id && n->held != r) {
+            n->ids[msg->send_id - 1] = &completed_send;
+            pool_give(&m->reqs, r);
+        }
+        sim_signal_all(m->eng, &n->cond);
     }
 }
 
@@ -565,7 +584,7 @@ static void on_delivered(net_transfer *t, sim_time at, void *owner) {
 
 /* Charge the send software, catch up, and offer the message to the
  * network; `r` (may be NULL) completes at injection. */
-static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_bytes,
+static void start_send(nx_node *n, nx_req *r, long id, long type, void *buf, size_t host_bytes,
                        uint64_t sim_bytes, int dest, int flags, bool sys, const char *call) {
     machine *m = n->m;
     if (dest < 0 || dest >= m->n)
@@ -619,6 +638,7 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
         r->sim_bytes = sim_bytes;
     }
     msg->send_req = r;
+    msg->send_id = (int32_t)id;
     msg->xfer.src = n->rank;
     msg->xfer.dst = dest;
     msg->xfer.bytes = sim_bytes;
@@ -640,7 +660,7 @@ static void start_send(nx_node *n, nx_req *r, long type, void *buf, size_t host_
 void nx_csendx(nx_node *n, long type, void *buf, size_t host_bytes, uint64_t sim_bytes, int dest,
                int flags) {
     nx_req r = {0};
-    start_send(n, &r, type, buf, host_bytes, sim_bytes, dest, flags, false, "csend");
+    start_send(n, &r, 0, type, buf, host_bytes, sim_bytes, dest, flags, false, "csend");
     char why[96];
     snprintf(why, sizeof why, "csend(type %ld, %" PRIu64 " bytes to node %d)", type, sim_bytes,
              dest);
@@ -658,7 +678,7 @@ long nx_isendx(nx_node *n, long type, void *buf, size_t host_bytes, uint64_t sim
                int flags) {
     long id;
     nx_req *r = alloc_req(n, &id);
-    start_send(n, r, type, buf, host_bytes, sim_bytes, dest, flags, false, "isend");
+    start_send(n, r, id, type, buf, host_bytes, sim_bytes, dest, flags, false, "isend");
     return id;
 }
 
@@ -817,7 +837,9 @@ int nx_msgdone(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgdone");
     sim_time cost = machine_mcycles_to_ps(&n->m->cfg, n->m->cfg.nx.msgdone);
     n->st.msgdone_polls++;
+    n->held = r; /* its injection must not give it back under us */
     if (!(r->done && skip_sync(n))) catch_up(n);
+    n->held = NULL;
     if (r->done) {
         sim_charge(n->proc, cost);
         n->st.nx_cpu_ps += cost;
@@ -837,6 +859,7 @@ int nx_msgdone(nx_node *n, long id) {
 void nx_msgwait(nx_node *n, long id) {
     nx_req *r = lookup(n, id, "msgwait");
     nx_cpu(n, n->m->cfg.nx.msgwait);
+    n->held = r; /* its injection must not give it back under us */
     if (!(r->done && skip_sync(n))) catch_up(n);
     char why[96] = "", what[80];
     if (!r->done) { /* the text only matters to a wait */
@@ -844,6 +867,7 @@ void nx_msgwait(nx_node *n, long id) {
         snprintf(why, sizeof why, "msgwait(%s)", what);
     }
     wait_flag(n, &r->done, NX_CALL_MSGWAIT, why);
+    n->held = NULL;
     finish_req(n, r, id, "msgwait");
 }
 
@@ -922,12 +946,12 @@ void nx_gsync(nx_node *n) {
         if (child[i] < p) gsync_recv(n, TAG_UP, child[i]);
     if (r > 0) {
         int parent = (r - 1) / 2;
-        start_send(n, NULL, TAG_UP, NULL, 0, 0, parent, NX_COPY, true, "gsync");
+        start_send(n, NULL, 0, TAG_UP, NULL, 0, 0, parent, NX_COPY, true, "gsync");
         gsync_recv(n, TAG_DOWN, parent);
     }
     for (int i = 0; i < 2; i++)
         if (child[i] < p)
-            start_send(n, NULL, TAG_DOWN, NULL, 0, 0, child[i], NX_COPY, true, "gsync");
+            start_send(n, NULL, 0, TAG_DOWN, NULL, 0, 0, child[i], NX_COPY, true, "gsync");
 }
 
 /* ---- compute, states, memory ---------------------------------------- */
