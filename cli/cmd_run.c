@@ -138,10 +138,9 @@ int cmd_run(int argc, char **argv) {
     obs_model_note note;
     if (is_auto && cli_auto_scheme(&cc, &a.scheme, &note)) return scene_free(&s), CLI_USAGE;
     a.note = is_auto ? &note : NULL;
-    int rc = cli_host_check(&spec, &ho, exp_run_host_bytes(a.procs, &s, cc.width, cc.height),
-                            "the frame")
-                 ? CLI_USAGE
-                 : run(&s, &mc, &a, cc);
+    uint64_t need =
+        exp_run_host_bytes(a.procs, cc.rows, cc.cols, a.scheme, &cc.opt, &s, cc.width, cc.height);
+    int rc = cli_host_check(&spec, &ho, need, "the frame") ? CLI_USAGE : run(&s, &mc, &a, cc);
     scene_free(&s);
     return rc;
 }

@@ -530,9 +530,12 @@ size_t exp_run_heap_bytes(int procs, const scene *s, int width, int height);
  * height (0: the view's) needs at the most, its image written out
  * included, and a serial frame (exp_render): an estimate to refuse a
  * frame the host cannot hold before it starts, from the frame's bytes a
- * pixel, the scene's a triangle and the simulation's a node, with the
- * factors measured in docs/performance.md ("Host memory"). */
-uint64_t exp_run_host_bytes(int procs, const scene *s, int width, int height);
+ * pixel, the scene's a triangle, the simulation's a node and a message a
+ * node may hold at once with `scheme` on rows x cols (0 x 0: the default
+ * shape, not chosen yet), with the factors measured in
+ * docs/performance.md ("Host memory"). */
+uint64_t exp_run_host_bytes(int procs, int rows, int cols, const char *scheme,
+                            const comp_options *opt, const scene *s, int width, int height);
 uint64_t exp_render_host_bytes(const scene *s, int width, int height);
 
 #endif

@@ -21,6 +21,7 @@
  */
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "experiments/experiments.h"
@@ -48,19 +49,22 @@
 #define MMAP_THRESHOLD_MAX     ((size_t)32 * 1024 * 1024)
 
 /* The host memory estimate's parts: a process's own (code, libraries,
- * buffers), a node's at the most (its records, stack pages, messages:
- * direct send's P - 1 a node the most), how many frames a run holds at
- * its peak (the gathered image, the shared scratch frame, the nodes'
- * regions, binary swap's sorted pixel lists, the pixel messages in
+ * buffers), a node's (its records, stack pages, buffers' headers) and a
+ * message's a node may hold at once (its record, request, id and
+ * pending entry; its pixels are in the frames), how many frames a run
+ * holds at its peak (the gathered image, the shared scratch frame, the
+ * nodes' regions, binary swap's sorted pixel lists, the pixel messages in
  * flight, the EXR's and PNG's conversions), in half frames as 8 + 3
  * log2 P, and a serial render's (its frame and the outputs'
  * conversions). DPF holds the most, and more as P grows (every node's
  * active pixels in flight at once): measured peaks at 2048 x 2048 with
  * both outputs are 3.7 frames on 8 nodes, 8.5 on 64 and 12 on 512, against
- * 8.5, 13 and 17.5 here; a render at 4096 x 4096 holds 3
+ * 8.5, 13 and 17.5 here; a render at 4096 x 4096 holds 3; a 16,384-node
+ * Tree DPFSL frame about 50 KiB a node with its 254 messages a node
  * (docs/performance.md, "Host memory"). */
 #define HOST_BASE_BYTES        ((uint64_t)32 << 20)
-#define HOST_NODE_BYTES        ((uint64_t)256 << 10)
+#define HOST_NODE_BYTES        ((uint64_t)48 << 10)
+#define HOST_MESSAGE_BYTES     ((uint64_t)256)
 #define HOST_RUN_HALF_FRAMES   8
 #define HOST_RUN_HALF_PER_FOLD 3
 #define HOST_RENDER_FRAMES     4
@@ -80,13 +84,35 @@ static uint64_t frame_bytes(const scene *s, int width, int height) {
     return rast_frame_heap_bytes(width, height);
 }
 
+/* The most messages a node of a rows x cols frame of `scheme` holds at
+ * once (sent and not yet received, or waiting for their msgwait): P - 1
+ * for direct send, hybrid (its triangles may go anywhere) and radix-k
+ * with a factor vector given; R + C for the others (the DPF family's R +
+ * C - 2 buffers, binary swap's log2 P rounds, radix-k's factors from the
+ * mesh's sides). A shape of 0 x 0 (the machine's default, not yet
+ * chosen) counts as the widest a default shape can be, 3 sqrt(P / 2). */
+static uint64_t held_messages(const char *scheme, const comp_options *opt, int procs, int rows,
+                              int cols) {
+    if (procs <= 1) return 0;
+    if (!strcmp(scheme, "direct") || !strcmp(scheme, "hybrid") ||
+        (!strcmp(scheme, "radixk") && opt && opt->nk))
+        return (uint64_t)procs - 1;
+    if (rows > 0 && cols > 0) return (uint64_t)rows + (uint64_t)cols;
+    uint64_t side = 1;
+    while (side * side * 2 < (uint64_t)procs) side++; /* ceil(sqrt(P / 2)) */
+    return 3 * side;
+}
+
 /* See experiments.h. */
-uint64_t exp_run_host_bytes(int procs, const scene *s, int width, int height) {
+uint64_t exp_run_host_bytes(int procs, int rows, int cols, const char *scheme,
+                            const comp_options *opt, const scene *s, int width, int height) {
     uint64_t folds = 0; /* ceil(log2 procs) */
     while (((uint64_t)1 << folds) < (uint64_t)procs) folds++;
     uint64_t half_frames = HOST_RUN_HALF_FRAMES + HOST_RUN_HALF_PER_FOLD * folds;
+    uint64_t node =
+        HOST_NODE_BYTES + held_messages(scheme, opt, procs, rows, cols) * HOST_MESSAGE_BYTES;
     return HOST_BASE_BYTES + scene_bytes(s) + rast_ctx_heap_bytes(s) +
-           half_frames * frame_bytes(s, width, height) / 2 + (uint64_t)procs * HOST_NODE_BYTES;
+           half_frames * frame_bytes(s, width, height) / 2 + (uint64_t)procs * node;
 }
 
 /* See experiments.h. */

@@ -264,8 +264,7 @@ void exp_sweep_print_csv_row(const exp_sweep *sw, int i, FILE *f) {
     } else {
         fprintf(f, ",%dx%d", c->r.rows, c->r.cols);
         number_col(f, true, exp_seconds(c->r.idle_ps));
-        fprintf(f, ",%llu,%llu", (unsigned long long)c->r.messages,
-                (unsigned long long)c->r.bytes);
+        fprintf(f, ",%llu,%llu", (unsigned long long)c->r.messages, (unsigned long long)c->r.bytes);
     }
     if (sw->has_auto) {
         fprintf(f, ",%s", c->auto_pick ? c->scheme : "");
@@ -285,7 +284,8 @@ uint64_t exp_sweep_host_bytes(const exp_sweep *sw, int jobs) {
     uint64_t most = 0;
     for (int i = 0; i < sw->ncells; i++) {
         const exp_cell *c = &sw->cells[i];
-        uint64_t b = exp_run_host_bytes(c->procs, c->s, c->width, c->height);
+        uint64_t b = exp_run_host_bytes(c->procs, c->rows, c->cols, c->scheme, &c->opt, c->s,
+                                        c->width, c->height);
         if (b > most) most = b;
     }
     return most * (uint64_t)(jobs < sw->ncells ? jobs : sw->ncells);

@@ -53,7 +53,7 @@ done
 sed 's/^angle 45/angle forty/' $scene | tr '\n' '\r' >"$TMP/bad-cr.nff"
 refused cr_error_line 'bad-cr.nff:6: ' render "$TMP/bad-cr.nff"
 sed 's/^\(name *=.*\)/\1\nbogus_section_line/' machine/delta.ini | tr '\n' '\r' >"$TMP/bad-cr.ini"
-refused cr_machine_error_line 'bad-cr.ini:13: ' "${run[@]}" --machine "$TMP/bad-cr.ini"
+refused cr_machine_error_line 'bad-cr.ini:14: ' "${run[@]}" --machine "$TMP/bad-cr.ini"
 
 # the light cap, at the light's own line
 { sed -n '1,9p' $scene; for i in $(seq 65); do echo "l $i 0 0"; done; sed -n '10,$p' $scene; } >"$TMP/lights.nff"

@@ -766,6 +766,26 @@ Test(experiments, the_serial_frame_is_the_renderers, .init = setup, .fini = tear
                  exp_run_heap_bytes(1, &teapot, v->width, v->height));
 }
 
+/* The host estimate counts the messages a node of the scheme can hold:
+ * P - 1 for direct send (and radix-k given its factors), R + C for the
+ * DPF family, so that a 16,384-node DPFSL frame fits the default 4 GiB
+ * and a 16,384-node direct send does not. */
+Test(experiments, the_host_estimate_counts_what_a_scheme_holds, .init = setup, .fini = teardown) {
+    const uint64_t gib = (uint64_t)1 << 30;
+    comp_options none = {0}, k = {.nk = 2, .k = {128, 128}};
+    uint64_t dpfsl = exp_run_host_bytes(16384, 128, 128, "dpfsl", &none, &teapot, 512, 512);
+    uint64_t direct = exp_run_host_bytes(16384, 128, 128, "direct", &none, &teapot, 512, 512);
+    cr_expect_lt(dpfsl, 4 * gib);
+    cr_expect_gt(direct, 32 * gib);
+    cr_expect_eq(exp_run_host_bytes(16384, 128, 128, "radixk", &k, &teapot, 512, 512), direct);
+    cr_expect_eq(exp_run_host_bytes(16384, 128, 128, "radixk", &none, &teapot, 512, 512), dpfsl);
+    /* an unchosen shape counts the widest default one (C = 2R: 3 sqrt(P / 2)) */
+    cr_expect_geq(exp_run_host_bytes(8192, 0, 0, "dpfsl", &none, &teapot, 512, 512),
+                  exp_run_host_bytes(8192, 64, 128, "dpfsl", &none, &teapot, 512, 512));
+    cr_expect_geq(exp_run_host_bytes(8192, 64, 128, "dpfsl", &none, &teapot, 512, 512),
+                  exp_run_host_bytes(8192, 64, 128, "bswap", &none, &teapot, 512, 512));
+}
+
 /* Ping-pong: one-way times grow with the message and, by exactly the
  * router delay a hop, with the distance; the exchange's phases take time,
  * with cols - 1 and rows - 1 partners, and load some mesh channel. */
