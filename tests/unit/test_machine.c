@@ -524,31 +524,42 @@ static void quiet_state(void *ud, const sim_proc *p, sim_time t, const char *lab
  * because a hook is installed, or because run-ahead is off. */
 typedef enum { AHEAD, HOOKED, NO_RUN_AHEAD } promise_mode;
 
-static uint64_t run_promises(poll_log *log, promise_mode mode) {
+/* Run prog on a 1 x cols Delta the given way, its log (of `size` bytes)
+ * cleared first; returns the engine's events. */
+static uint64_t run_mode(nx_program prog, void *log, size_t size, int cols, promise_mode mode) {
     machine_config c = load_delta();
-    rig r = make(&c, 1, 4);
+    rig r = make(&c, 1, cols);
     if (mode == NO_RUN_AHEAD) machine_set_run_ahead(r.m, false);
     if (mode == HOOKED) {
         sim_hooks h = {.state = quiet_state};
         sim_set_hooks(r.eng, &h);
     }
-    memset(log, 0, sizeof *log);
-    cr_assert_eq(machine_run(r.m, promise_prog, log), SIM_DONE, "%s", sim_report(r.eng));
+    memset(log, 0, size);
+    cr_assert_eq(machine_run(r.m, prog, log), SIM_DONE, "%s", sim_report(r.eng));
     uint64_t events = sim_events_executed(r.eng);
     done(&r);
     return events;
 }
 
+/* Run prog the three ways into logs[0..2] (each `size` bytes), their
+ * events into ev[AHEAD], ev[HOOKED], ev[NO_RUN_AHEAD]; the logs must agree. */
+static void run_three_ways(nx_program prog, void *logs, size_t size, int cols, uint64_t ev[3]) {
+    char *l = logs;
+    for (int m = AHEAD; m <= NO_RUN_AHEAD; m++)
+        ev[m] = run_mode(prog, l + (size_t)m * size, size, cols, (promise_mode)m);
+    cr_assert_eq(memcmp(l, l + size, size), 0, "ahead and with every turn: the same");
+    cr_assert_eq(memcmp(l, l + 2 * size, size), 0, "ahead and without run-ahead: the same");
+}
+
 Test(machine_quiet, polls_answered_ahead_see_what_turns_see) {
-    static poll_log ahead, turns, off;
-    uint64_t e_ahead = run_promises(&ahead, AHEAD);
-    uint64_t e_turns = run_promises(&turns, HOOKED);
-    uint64_t e_off = run_promises(&off, NO_RUN_AHEAD);
-    cr_assert_eq(memcmp(&ahead, &turns, sizeof ahead), 0);
-    cr_assert_eq(memcmp(&ahead, &off, sizeof ahead), 0);
+    static poll_log logs[3];
+    uint64_t ev[3];
+    run_three_ways(promise_prog, logs, sizeof *logs, 4, ev);
+    const poll_log *ahead = &logs[AHEAD];
+    uint64_t e_ahead = ev[AHEAD], e_turns = ev[HOOKED], e_off = ev[NO_RUN_AHEAD];
     cr_assert_eq(e_off, e_turns, "without run-ahead every poll is a turn");
     int found = 0;
-    for (int k = 0; k < ahead.n[2]; k++) found += ahead.found[2][k];
+    for (int k = 0; k < ahead->n[2]; k++) found += ahead->found[2][k];
     cr_assert_eq(found, 1, "node 2 finds the message once");
     cr_assert_lt(e_ahead, e_turns, "some polls were answered without a turn");
 }
@@ -634,35 +645,19 @@ static void lag_prog(nx_node *me, void *arg) {
     log->clock[r] = nx_clock(me);
 }
 
-static uint64_t run_lag(lag_log *log, promise_mode mode) {
-    machine_config c = load_delta();
-    rig r = make(&c, 1, 3);
-    if (mode == NO_RUN_AHEAD) machine_set_run_ahead(r.m, false);
-    if (mode == HOOKED) {
-        sim_hooks h = {.state = quiet_state};
-        sim_set_hooks(r.eng, &h);
-    }
-    memset(log, 0, sizeof *log);
-    cr_assert_eq(machine_run(r.m, lag_prog, log), SIM_DONE, "%s", sim_report(r.eng));
-    uint64_t events = sim_events_executed(r.eng);
-    done(&r);
-    return events;
-}
-
 Test(machine_nx, a_wait_on_a_completed_send_skips_its_turn_and_changes_nothing) {
-    static lag_log ahead, turns, off;
-    uint64_t e_ahead = run_lag(&ahead, AHEAD);
-    uint64_t e_turns = run_lag(&turns, HOOKED);
-    uint64_t e_off = run_lag(&off, NO_RUN_AHEAD);
-    cr_assert_eq(memcmp(&ahead, &turns, sizeof ahead), 0, "the same stats and clocks");
-    cr_assert_eq(memcmp(&ahead, &off, sizeof ahead), 0);
+    static lag_log logs[3];
+    uint64_t ev[3];
+    run_three_ways(lag_prog, logs, sizeof *logs, 3, ev); /* the same stats and clocks */
+    const lag_log *ahead = &logs[AHEAD];
+    uint64_t e_ahead = ev[AHEAD], e_turns = ev[HOOKED], e_off = ev[NO_RUN_AHEAD];
     /* declared where the skipped turn would have been, at 35 ms, the
      * buffer overlaps node 2's second, third and fourth messages, waiting
      * unexpected (declared at the engine's 25 ms, it would miss the
      * fourth: where the skipped turn was matters) */
     machine_config c = load_delta();
-    cr_assert_eq(ahead.st[0].mem_peak, c.mem.reserve_bytes + c.mem.program_bytes + 5000 + 3 * 2000,
-                 "peak %llu", (unsigned long long)ahead.st[0].mem_peak);
+    cr_assert_eq(ahead->st[0].mem_peak, c.mem.reserve_bytes + c.mem.program_bytes + 5000 + 3 * 2000,
+                 "peak %llu", (unsigned long long)ahead->st[0].mem_peak);
     cr_assert_eq(e_off, e_turns);
     cr_assert_lt(e_ahead, e_turns, "the waits took no turn");
 }
