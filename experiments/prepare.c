@@ -86,17 +86,21 @@ static uint64_t frame_bytes(const scene *s, int width, int height) {
 
 /* The most messages a node of a rows x cols frame of `scheme` holds at
  * once (sent and not yet received, or waiting for their msgwait): P - 1
- * for direct send, hybrid (its triangles may go anywhere) and radix-k
- * with a factor vector given; R + C for the others (the DPF family's R +
- * C - 2 buffers, binary swap's log2 P rounds, radix-k's factors from the
- * mesh's sides). A shape of 0 x 0 (the machine's default, not yet
- * chosen) counts as the widest a default shape can be, 3 sqrt(P / 2). */
+ * for direct send; the sum of k - 1 over the rounds for radix-k given its
+ * factors; R + C for the others (the DPF family's R + C - 2 buffers, and
+ * hybrid's, whose triangle messages go to the few owners of big
+ * triangles; binary swap's log2 P rounds; radix-k's factors from the
+ * mesh's sides). A shape of 0 x 0 (the machine's default, not yet chosen)
+ * counts as the widest a default shape can be, 3 sqrt(P / 2). */
 static uint64_t held_messages(const char *scheme, const comp_options *opt, int procs, int rows,
                               int cols) {
     if (procs <= 1) return 0;
-    if (!strcmp(scheme, "direct") || !strcmp(scheme, "hybrid") ||
-        (!strcmp(scheme, "radixk") && opt && opt->nk))
-        return (uint64_t)procs - 1;
+    if (!strcmp(scheme, "direct")) return (uint64_t)procs - 1;
+    if (!strcmp(scheme, "radixk") && opt && opt->nk) {
+        uint64_t sum = 0;
+        for (int i = 0; i < opt->nk; i++) sum += opt->k[i] > 1 ? (uint64_t)opt->k[i] - 1 : 0;
+        return sum;
+    }
     if (rows > 0 && cols > 0) return (uint64_t)rows + (uint64_t)cols;
     uint64_t side = 1;
     while (side * side * 2 < (uint64_t)procs) side++; /* ceil(sqrt(P / 2)) */

@@ -295,8 +295,10 @@ sim_status sim_run(sim_engine *eng) {
         sim_queue_pop(q, &fn, &arg, &data);
         /* the next event, when it resumes a process: its saved registers
          * and the frames above them are far from the cache (hundreds of
-         * stacks take turns); fetched while this event runs */
-        const sim_qkey *next = sim_queue_top(q);
+         * stacks take turns); fetched while this event runs. A guess that
+         * moves nothing (sim_queue_peek): a refill here would put what
+         * this event schedules below the queue's base */
+        const sim_qkey *next = sim_queue_peek(q);
         if (next && (next->fn == sim_ev_wake || next->fn == sim_ev_poll)) {
             const char *sp = (const char *)(uintptr_t)next->data;
             if (sp) {

@@ -231,6 +231,23 @@ const sim_qkey *sim_queue_top(sim_queue *q) {
     }
 }
 
+/* See queue.h: at most this many keys of the lowest bucket are looked at. */
+#define PEEK_SCAN 8
+
+const sim_qkey *sim_queue_peek(const sim_queue *q) {
+    const sim_qbucket *b0 = &q->bucket[0];
+    if (q->head0 < b0->n) return &b0->key[q->head0];
+    if (!q->mask) return NULL;
+    const sim_qbucket *bk = &q->bucket[__builtin_ctzll(q->mask) + 1];
+    if (bk->n > PEEK_SCAN) return NULL;
+    const sim_qkey *best = NULL;
+    for (uint32_t i = 0; i < bk->n; i++) {
+        const sim_qkey *k = &bk->key[i];
+        if (!best || k->t < best->t || (k->t == best->t && k->seq < best->seq)) best = k;
+    }
+    return best;
+}
+
 /* Remove the top (live) key, returning its payload. */
 void sim_queue_pop(sim_queue *q, sim_event_fn *fn, void **arg, uint64_t *data) {
     const sim_qkey *k = &q->bucket[0].key[q->head0];

@@ -90,6 +90,13 @@ bool sim_queue_cancel(sim_queue *q, sim_event_id id);
  * entries from the top as a side effect. */
 const sim_qkey *sim_queue_top(sim_queue *q);
 
+/* A guess at the next event after a pop, for the cache only: the next key
+ * at the current instant, else the earliest of a few keys in the lowest
+ * other bucket; NULL when neither is cheap. Moves nothing (a refill here
+ * would raise the base above what the running event may still push). May
+ * name a cancelled event. */
+const sim_qkey *sim_queue_peek(const sim_queue *q);
+
 /* Remove the earliest live event (sim_queue_top must have returned it)
  * and hand out its payload. */
 void sim_queue_pop(sim_queue *q, sim_event_fn *fn, void **arg, uint64_t *data);

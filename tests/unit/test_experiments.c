@@ -767,17 +767,19 @@ Test(experiments, the_serial_frame_is_the_renderers, .init = setup, .fini = tear
 }
 
 /* The host estimate counts the messages a node of the scheme can hold:
- * P - 1 for direct send (and radix-k given its factors), R + C for the
- * DPF family, so that a 16,384-node DPFSL frame fits the default 4 GiB
+ * P - 1 for direct send, the rounds' k - 1 for radix-k given its factors,
+ * R + C for the DPF family, so that a 16,384-node DPFSL frame fits the default 4 GiB
  * and a 16,384-node direct send does not. */
 Test(experiments, the_host_estimate_counts_what_a_scheme_holds, .init = setup, .fini = teardown) {
     const uint64_t gib = (uint64_t)1 << 30;
-    comp_options none = {0}, k = {.nk = 2, .k = {128, 128}};
+    comp_options none = {0}, k = {.nk = 2, .k = {128, 128}}, all = {.nk = 1, .k = {16384}};
     uint64_t dpfsl = exp_run_host_bytes(16384, 128, 128, "dpfsl", &none, &teapot, 512, 512);
     uint64_t direct = exp_run_host_bytes(16384, 128, 128, "direct", &none, &teapot, 512, 512);
     cr_expect_lt(dpfsl, 4 * gib);
     cr_expect_gt(direct, 32 * gib);
-    cr_expect_eq(exp_run_host_bytes(16384, 128, 128, "radixk", &k, &teapot, 512, 512), direct);
+    /* radix-k: the rounds' k - 1 summed (one round of P is direct send) */
+    cr_expect_eq(exp_run_host_bytes(16384, 128, 128, "radixk", &all, &teapot, 512, 512), direct);
+    cr_expect_lt(exp_run_host_bytes(16384, 128, 128, "radixk", &k, &teapot, 512, 512), dpfsl);
     cr_expect_eq(exp_run_host_bytes(16384, 128, 128, "radixk", &none, &teapot, 512, 512), dpfsl);
     /* an unchosen shape counts the widest default one (C = 2R: 3 sqrt(P / 2)) */
     cr_expect_geq(exp_run_host_bytes(8192, 0, 0, "dpfsl", &none, &teapot, 512, 512),

@@ -170,3 +170,34 @@ Test(sim_queue, a_long_instant_pops_in_rank_order) {
     cr_assert_eq(k->t, 11);
     sim_queue_free(&q);
 }
+
+/* sim_queue_peek, the loop's guess at the next event for the cache: the
+ * next key at the current instant, else the earliest of a small lowest
+ * bucket, and never a refill (the running event may still push keys
+ * between the popped time and the peeked one, which a raised base would
+ * make a rebase of every key). */
+Test(sim_queue, peek_guesses_the_next_key_and_moves_nothing) {
+    sim_queue q;
+    sim_queue_init(&q);
+    sim_event_fn fn;
+    void *arg;
+    uint64_t data;
+    sim_queue_push_ranked(&q, 10, 1, marker, NULL, 1);
+    sim_queue_push_ranked(&q, 10, 2, marker, NULL, 2);
+    sim_queue_push_ranked(&q, 5000, 0, marker, NULL, 3);
+    sim_queue_push_ranked(&q, 900, 0, marker, NULL, 4);
+    cr_assert_eq(sim_queue_top(&q)->data, 1);
+    sim_queue_pop(&q, &fn, &arg, &data);
+    cr_assert_eq(sim_queue_peek(&q)->data, 2, "the next key of the instant");
+    cr_assert_eq(sim_queue_top(&q)->data, 2);
+    sim_queue_pop(&q, &fn, &arg, &data);
+    const sim_qkey *guess = sim_queue_peek(&q);
+    cr_assert_not_null(guess);
+    cr_assert_eq(guess->data, 4, "the earliest of the lowest bucket");
+    cr_assert_eq(q.base, 10, "no refill: the base is the popped time");
+    /* what the running event then pushes still comes out first */
+    sim_queue_push_ranked(&q, 20, 0, marker, NULL, 5);
+    cr_assert_eq(q.base, 10);
+    cr_assert_eq(sim_queue_top(&q)->data, 5);
+    sim_queue_free(&q);
+}
