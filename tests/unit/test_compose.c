@@ -11,6 +11,7 @@
 
 #include "compose/compose.h"
 #include "compose/costs.h"
+#include "tests/unit/compose_check.h"
 #include "tests/unit/scratch.h"
 
 #define W 96
@@ -20,62 +21,22 @@ static machine_config mc;
 static scene teapot, tree;
 static rast_frame ref_teapot, ref_tree;
 
-/* The serial render of s at W x H into f. */
-static void serial(const scene *s, rast_frame *f) {
-    char err[256];
-    rast_ctx *ctx = rast_prepare(s, W, H, err, sizeof err);
-    cr_assert_not_null(ctx, "%s", err);
-    cr_assert_eq(rast_frame_init(f, W, H), 0);
-    rast_counts c;
-    memset(&c, 0, sizeof c);
-    rast_target t = {.frame = f};
-    cr_assert_eq(rast_draw(ctx, NULL, s->ntris, &t, &c), 0);
-    rast_ctx_free(ctx);
-}
-
 /* Load the machine file and two small scenes once per test. */
-static void setup(void) {
-    char err[512];
-    cr_assert_eq(machine_config_load("machine/delta.ini", &mc, err, sizeof err), 0, "%s", err);
-    scene_options o = {.source = "teapot", .size = 5, .ground = -1};
-    cr_assert_eq(scene_load(&o, &teapot, err, sizeof err), 0, "%s", err);
-    scene_options t = {.source = "tree", .size = 3, .ground = -1};
-    cr_assert_eq(scene_load(&t, &tree, err, sizeof err), 0, "%s", err);
-    serial(&teapot, &ref_teapot);
-    serial(&tree, &ref_tree);
-}
+static void setup(void) { cc_load(&mc, &teapot, &tree, &ref_teapot, &ref_tree, 5, 3, W, H); }
 
-static void teardown(void) {
-    rast_frame_free(&ref_teapot);
-    rast_frame_free(&ref_tree);
-    scene_free(&teapot);
-    scene_free(&tree);
-}
+static void teardown(void) { cc_free(&teapot, &tree, &ref_teapot, &ref_tree); }
 
 /* One frame with options o; asserts it ran. The image is gathered when
  * img != NULL. */
 static void run_opt(const scene *s, const char *scheme, int rows, int cols, comp_options o,
                     comp_result *r, rast_frame *img) {
-    char err[4096];
-    comp_config c = test_comp_config(s, &mc, scheme, rows, cols, W, H);
-    c.opt = o;
-    c.want_image = img != NULL;
-    cr_assert_eq(comp_run(&c, r, img, err, sizeof err), COMP_OK, "%s %dx%d: %s", scheme, rows, cols,
-                 err);
+    cc_run(s, &mc, scheme, rows, cols, W, H, o, r, img);
 }
 
 /* The same with the default options. */
 static void run(const scene *s, const char *scheme, int rows, int cols, comp_result *r,
                 rast_frame *img) {
     run_opt(s, scheme, rows, cols, (comp_options){0}, r, img);
-}
-
-/* Whether two frames hold the same colours and keys. */
-static bool same(const rast_frame *a, const rast_frame *b) {
-    size_t n = (size_t)a->nrows * a->stride;
-    return a->nrows == b->nrows && a->stride == b->stride &&
-           !memcmp(a->key, b->key, n * sizeof *a->key) &&
-           !memcmp(a->color, b->color, n * sizeof *a->color);
 }
 
 /* Every registered scheme: a scheme added to the table is tested here
@@ -100,7 +61,7 @@ Test(compose, every_scheme_every_p_matches_serial, .init = setup, .fini = teardo
                 comp_result r;
                 rast_frame img;
                 run(sc ? &tree : &teapot, SCHEME(k), rows, cols, &r, &img);
-                cr_expect(same(&img, sc ? &ref_tree : &ref_teapot),
+                cr_expect(cc_same(&img, sc ? &ref_tree : &ref_teapot),
                           "%s P=%d %s: the image differs from the serial render", SCHEME(k), P[i],
                           sc ? "tree" : "teapot");
                 rast_frame_free(&img);
@@ -121,7 +82,7 @@ Test(compose, other_shapes_match_serial, .init = setup, .fini = teardown, .timeo
             comp_result r;
             rast_frame img;
             run(&teapot, SCHEME(k), shape[i][0], shape[i][1], &r, &img);
-            cr_expect(same(&img, &ref_teapot), "%s %dx%d: the image differs", SCHEME(k),
+            cr_expect(cc_same(&img, &ref_teapot), "%s %dx%d: the image differs", SCHEME(k),
                       shape[i][0], shape[i][1]);
             rast_frame_free(&img);
             comp_result_free(&r);
@@ -206,7 +167,7 @@ Test(compose, no_run_ahead_gives_the_same_results, .init = setup, .fini = teardo
                                   x->mem_peak == y->mem_peak && x->msgs_recv == y->msgs_recv,
                               "%s %dx%d node %d", SCHEME(k), R, C, n);
                 }
-                cr_expect(same(&ia, &ib), "%s %dx%d: the image", SCHEME(k), R, C);
+                cr_expect(cc_same(&ia, &ib), "%s %dx%d: the image", SCHEME(k), R, C);
                 if (!strncmp(SCHEME(k), "dpfs", 4) && R * C > 8)
                     cr_expect_lt(a.events, b.events, "%s: run-ahead saves turns", SCHEME(k));
                 rast_frame_free(&ia);
@@ -408,8 +369,8 @@ Test(compose, dpfs_buffer_capacity, .init = setup, .fini = teardown) {
     cr_assert_eq(comp_run(&c, &b, &ib, err, sizeof err), COMP_OK, "%s", err);
     cr_expect_gt(b.messages, 4 * a.messages);
     cr_expect_eq(a.bytes, b.bytes, "the same pixels travel");
-    cr_expect(same(&ia, &ib));
-    cr_expect(same(&ib, &ref_teapot));
+    cr_expect(cc_same(&ia, &ib));
+    cr_expect(cc_same(&ib, &ref_teapot));
     rast_frame_free(&ia);
     rast_frame_free(&ib);
     comp_result_free(&a);

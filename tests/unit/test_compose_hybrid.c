@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "compose/compose.h"
+#include "tests/unit/compose_check.h"
 #include "tests/unit/scratch.h"
 
 #define W 96
@@ -16,51 +17,15 @@ static machine_config mc;
 static scene teapot, tree;
 static rast_frame ref_teapot, ref_tree;
 
-/* The serial render of s at W x H into f. */
-static void serial(const scene *s, rast_frame *f) {
-    char err[256];
-    rast_ctx *ctx = rast_prepare(s, W, H, err, sizeof err);
-    cr_assert_not_null(ctx, "%s", err);
-    cr_assert_eq(rast_frame_init(f, W, H), 0);
-    rast_counts c;
-    memset(&c, 0, sizeof c);
-    rast_target t = {.frame = f};
-    cr_assert_eq(rast_draw(ctx, NULL, s->ntris, &t, &c), 0);
-    rast_ctx_free(ctx);
-}
-
 /* The machine file, two small scenes and their serial images. */
-static void setup(void) {
-    test_load_small(&mc, &teapot, &tree);
-    serial(&teapot, &ref_teapot);
-    serial(&tree, &ref_tree);
-}
+static void setup(void) { cc_load(&mc, &teapot, &tree, &ref_teapot, &ref_tree, 0, 0, W, H); }
 
-static void teardown(void) {
-    rast_frame_free(&ref_teapot);
-    rast_frame_free(&ref_tree);
-    scene_free(&teapot);
-    scene_free(&tree);
-}
-
-/* Whether two frames hold the same colours and keys. */
-static bool same(const rast_frame *a, const rast_frame *b) {
-    size_t n = (size_t)a->nrows * a->stride;
-    return a->nrows == b->nrows && a->stride == b->stride &&
-           !memcmp(a->key, b->key, n * sizeof *a->key) &&
-           !memcmp(a->color, b->color, n * sizeof *a->color);
-}
+static void teardown(void) { cc_free(&teapot, &tree, &ref_teapot, &ref_tree); }
 
 /* One frame with threshold `box` (0: the default); asserts it ran. */
 static void run(const scene *s, const char *scheme, int rows, int cols, int box, bool rle,
                 comp_result *r, rast_frame *img) {
-    char err[4096];
-    comp_config c = test_comp_config(s, &mc, scheme, rows, cols, W, H);
-    c.opt.hybrid_box = box;
-    c.opt.rle = rle;
-    c.want_image = img != NULL;
-    cr_assert_eq(comp_run(&c, r, img, err, sizeof err), COMP_OK, "%s %dx%d: %s", scheme, rows, cols,
-                 err);
+    cc_run(s, &mc, scheme, rows, cols, W, H, (comp_options){.hybrid_box = box, .rle = rle}, r, img);
 }
 
 static const int shapes[][2] = {{2, 4}, {3, 4}, {1, 7}, {4, 6}, {5, 5}, {7, 1}};
@@ -81,8 +46,8 @@ Test(hybrid, matches_serial_with_the_closed_forms, .init = setup, .fini = teardo
                 comp_result r;
                 rast_frame img;
                 run(s, "hybrid", R, C, boxes[b], rle, &r, &img);
-                cr_expect(same(&img, v & 2 ? &ref_tree : &ref_teapot), "%dx%d box %d rle %d", R, C,
-                          boxes[b], rle);
+                cr_expect(cc_same(&img, v & 2 ? &ref_tree : &ref_teapot), "%dx%d box %d rle %d", R,
+                          C, boxes[b], rle);
                 cr_expect_eq(r.messages, (uint64_t)P * (2 * (C - 1) + (R - 1)));
                 const comp_counts *t = &r.total;
                 uint64_t tri = mc.pix.screen_triangle_bytes * t->tris_sent;

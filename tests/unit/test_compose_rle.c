@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "compose/compose.h"
+#include "tests/unit/compose_check.h"
 #include "tests/unit/scratch.h"
 
 #define W 96
@@ -15,50 +16,15 @@ static machine_config mc;
 static scene teapot, tree;
 static rast_frame ref_teapot, ref_tree;
 
-/* The serial render of s at W x H into f. */
-static void serial(const scene *s, rast_frame *f) {
-    char err[256];
-    rast_ctx *ctx = rast_prepare(s, W, H, err, sizeof err);
-    cr_assert_not_null(ctx, "%s", err);
-    cr_assert_eq(rast_frame_init(f, W, H), 0);
-    rast_counts c;
-    memset(&c, 0, sizeof c);
-    rast_target t = {.frame = f};
-    cr_assert_eq(rast_draw(ctx, NULL, s->ntris, &t, &c), 0);
-    rast_ctx_free(ctx);
-}
-
 /* The machine file, two small scenes and their serial images. */
-static void setup(void) {
-    test_load_small(&mc, &teapot, &tree);
-    serial(&teapot, &ref_teapot);
-    serial(&tree, &ref_tree);
-}
+static void setup(void) { cc_load(&mc, &teapot, &tree, &ref_teapot, &ref_tree, 0, 0, W, H); }
 
-static void teardown(void) {
-    rast_frame_free(&ref_teapot);
-    rast_frame_free(&ref_tree);
-    scene_free(&teapot);
-    scene_free(&tree);
-}
-
-/* Whether two frames hold the same colours and keys. */
-static bool same(const rast_frame *a, const rast_frame *b) {
-    size_t n = (size_t)a->nrows * a->stride;
-    return a->nrows == b->nrows && a->stride == b->stride &&
-           !memcmp(a->key, b->key, n * sizeof *a->key) &&
-           !memcmp(a->color, b->color, n * sizeof *a->color);
-}
+static void teardown(void) { cc_free(&teapot, &tree, &ref_teapot, &ref_tree); }
 
 /* One frame on machine m with or without --rle; asserts it ran. */
 static void run(const machine_config *m, const scene *s, const char *scheme, int rows, int cols,
                 bool rle, comp_result *r, rast_frame *img) {
-    char err[4096];
-    comp_config c = test_comp_config(s, m, scheme, rows, cols, W, H);
-    c.opt.rle = rle;
-    c.want_image = img != NULL;
-    cr_assert_eq(comp_run(&c, r, img, err, sizeof err), COMP_OK, "%s %dx%d: %s", scheme, rows, cols,
-                 err);
+    cc_run(s, m, scheme, rows, cols, W, H, (comp_options){.rle = rle}, r, img);
 }
 
 static const int shapes[][2] = {{2, 4}, {3, 4}, {1, 7}, {4, 6}, {5, 5}, {8, 8}};
@@ -81,7 +47,7 @@ Test(rle, every_scheme_matches_serial_and_counts_its_bytes, .init = setup, .fini
                 rast_frame img;
                 run(&mc, s, name, R, C, false, &a, NULL);
                 run(&mc, s, name, R, C, true, &b, &img);
-                cr_expect(same(&img, sc ? &ref_tree : &ref_teapot), "%s %dx%d --rle: the image",
+                cr_expect(cc_same(&img, sc ? &ref_tree : &ref_teapot), "%s %dx%d --rle: the image",
                           name, R, C);
                 const comp_counts *t = &b.total;
                 cr_expect_eq(b.messages, a.messages, "%s %dx%d", name, R, C);

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "compose/compose.h"
+#include "tests/unit/compose_check.h"
 #include "tests/unit/scratch.h"
 
 #define W 96
@@ -17,51 +18,16 @@ static machine_config mc;
 static scene teapot, tree;
 static rast_frame ref_teapot, ref_tree;
 
-/* The serial render of s at W x H into f. */
-static void serial(const scene *s, rast_frame *f) {
-    char err[256];
-    rast_ctx *ctx = rast_prepare(s, W, H, err, sizeof err);
-    cr_assert_not_null(ctx, "%s", err);
-    cr_assert_eq(rast_frame_init(f, W, H), 0);
-    rast_counts c;
-    memset(&c, 0, sizeof c);
-    rast_target t = {.frame = f};
-    cr_assert_eq(rast_draw(ctx, NULL, s->ntris, &t, &c), 0);
-    rast_ctx_free(ctx);
-}
-
 /* The machine file, two small scenes and their serial images. */
-static void setup(void) {
-    test_load_small(&mc, &teapot, &tree);
-    serial(&teapot, &ref_teapot);
-    serial(&tree, &ref_tree);
-}
+static void setup(void) { cc_load(&mc, &teapot, &tree, &ref_teapot, &ref_tree, 0, 0, W, H); }
 
-static void teardown(void) {
-    rast_frame_free(&ref_teapot);
-    rast_frame_free(&ref_tree);
-    scene_free(&teapot);
-    scene_free(&tree);
-}
-
-/* Whether two frames hold the same colours and keys. */
-static bool same(const rast_frame *a, const rast_frame *b) {
-    size_t n = (size_t)a->nrows * a->stride;
-    return a->nrows == b->nrows && a->stride == b->stride &&
-           !memcmp(a->key, b->key, n * sizeof *a->key) &&
-           !memcmp(a->color, b->color, n * sizeof *a->color);
-}
+static void teardown(void) { cc_free(&teapot, &tree, &ref_teapot, &ref_tree); }
 
 /* One frame of `scheme` on rows x cols with options o (the image when img
  * is not NULL); asserts it ran. */
 static void run(const scene *s, const char *scheme, int rows, int cols, comp_options o,
                 comp_result *r, rast_frame *img) {
-    char err[4096];
-    comp_config c = test_comp_config(s, &mc, scheme, rows, cols, W, H);
-    c.opt = o;
-    c.want_image = img != NULL;
-    cr_assert_eq(comp_run(&c, r, img, err, sizeof err), COMP_OK, "%s %dx%d: %s", scheme, rows, cols,
-                 err);
+    cc_run(s, &mc, scheme, rows, cols, W, H, o, r, img);
 }
 
 /* Options with the factor vector `k` ("" for the default). */
@@ -93,7 +59,7 @@ Test(swaps, radixk_matches_serial_on_any_shape, .init = setup, .fini = teardown)
                 rast_frame img;
                 run(sc ? &tree : &teapot, "radixk", shapes[i].rows, shapes[i].cols,
                     factors(shapes[i].k[f]), &r, &img);
-                cr_expect(same(&img, sc ? &ref_tree : &ref_teapot), "radixk %dx%d --k '%s' %s",
+                cr_expect(cc_same(&img, sc ? &ref_tree : &ref_teapot), "radixk %dx%d --k '%s' %s",
                           shapes[i].rows, shapes[i].cols, shapes[i].k[f], sc ? "tree" : "teapot");
                 rast_frame_free(&img);
                 comp_result_free(&r);
@@ -141,7 +107,7 @@ Test(swaps, radixk_of_twos_is_binary_swap, .init = setup, .fini = teardown) {
             cr_expect(a.nodes[n].finish_ps == b.nodes[n].finish_ps &&
                           a.nodes[n].mem_peak == b.nodes[n].mem_peak,
                       "%s node %d", c[i].k, n);
-        cr_expect(same(&ia, &ib));
+        cr_expect(cc_same(&ia, &ib));
         rast_frame_free(&ia);
         rast_frame_free(&ib);
         comp_result_free(&a);
@@ -197,7 +163,7 @@ Test(swaps, swap23_matches_serial_on_any_shape, .init = setup, .fini = teardown)
             comp_result r;
             rast_frame img;
             run(sc ? &tree : &teapot, "swap23", R, C, (comp_options){0}, &r, &img);
-            cr_expect(same(&img, sc ? &ref_tree : &ref_teapot), "swap23 %dx%d %s", R, C,
+            cr_expect(cc_same(&img, sc ? &ref_tree : &ref_teapot), "swap23 %dx%d %s", R, C,
                       sc ? "tree" : "teapot");
             cr_expect_eq(r.bytes, mc.pix.record_bytes * r.total.pix_packed);
             cr_expect_eq(r.total.r.pix_merged, r.total.pix_packed);
