@@ -21,9 +21,7 @@
 
 #include "compose/scheme.h"
 
-typedef struct rect {
-    int x0, y0, x1, y1;
-} rect;
+typedef comp_rect rect; /* x1, y1 exclusive */
 
 /* Halve r across its longer side: lo is the left or top half. */
 static void halve(rect r, rect *lo, rect *hi) {
@@ -49,53 +47,17 @@ static rect final_rect(int rank, int procs, int w, int h) {
     return cur;
 }
 
-/* Compare ints for qsort. */
-static int cmp_int(const void *a, const void *b) {
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
-}
-
 /* The final map: the k-d rectangles, as blocks between every distinct x
- * boundary. */
+ * boundary (comp_map_rects). */
 static int bswap_regions(const comp_shared *sh, rast_regions *final, char *err, size_t n) {
-    int P = sh->procs, W = sh->width, H = sh->height;
-    int *cuts = malloc((size_t)(2 * P + 2) * sizeof *cuts);
+    int P = sh->procs;
     rect *rs = malloc((size_t)P * sizeof *rs);
-    if (!cuts || !rs) {
-        free(cuts);
-        free(rs);
+    if (!rs) {
         snprintf(err, n, "out of memory for the region map");
         return -1;
     }
-    int nc = 0;
-    cuts[nc++] = 0;
-    cuts[nc++] = W;
-    for (int i = 0; i < P; i++) {
-        rs[i] = final_rect(i, P, W, H);
-        if (rs[i].x0 < rs[i].x1 && rs[i].y0 < rs[i].y1) {
-            cuts[nc++] = rs[i].x0;
-            cuts[nc++] = rs[i].x1;
-        }
-    }
-    qsort(cuts, (size_t)nc, sizeof *cuts, cmp_int);
-    int u = 0;
-    for (int i = 0; i < nc; i++)
-        if (!u || cuts[i] != cuts[u - 1]) cuts[u++] = cuts[i];
-    int ncols = u - 1;
-    int32_t *own = malloc((size_t)H * ncols * sizeof *own);
-    int rc = -1;
-    if (own) {
-        for (size_t i = 0; i < (size_t)H * ncols; i++) own[i] = -1;
-        for (int i = 0; i < P; i++)
-            for (int y = rs[i].y0; y < rs[i].y1; y++)
-                for (int j = 0; j < ncols; j++)
-                    if (cuts[j] >= rs[i].x0 && cuts[j + 1] <= rs[i].x1)
-                        own[(size_t)y * ncols + j] = i;
-        rc = rast_regions_init(final, W, H, ncols, cuts, own);
-    }
-    if (rc) snprintf(err, n, "out of memory for the region map");
-    free(own);
-    free(cuts);
+    for (int i = 0; i < P; i++) rs[i] = final_rect(i, P, sh->width, sh->height);
+    int rc = comp_map_rects(sh, rs, final, err, n);
     free(rs);
     return rc;
 }
