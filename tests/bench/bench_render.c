@@ -14,6 +14,7 @@
 
 #include "render/rast.h"
 #include "scenes/scene.h"
+#include "tests/bench/render_args.h"
 
 /* Host time in seconds on clock id (monotonic wall clock, or this
  * thread's CPU time, which a busy machine disturbs less). */
@@ -69,13 +70,9 @@ static int bench(const char *name, int size, bool two_sided, int frames) {
 
 /* Run both scenes. */
 int main(int argc, char **argv) {
-    int frames = argc > 1 ? atoi(argv[1]) : 15;
-    if (frames < 1) frames = 1;
-    const char *only = argc > 2 ? argv[2] : NULL;
-    if (only && strcmp(only, "teapot") && strcmp(only, "tree")) {
-        fprintf(stderr, "bench_render: scene '%s': expected teapot or tree\n", only);
-        return 2;
-    }
+    int frames;
+    const char *only;
+    if (render_args(argc, argv, "bench_render", &frames, &only)) return 2;
     int rc = 0;
     if (!only || !strcmp(only, "teapot")) rc |= bench("teapot", 50, true, frames);
     if (!only || !strcmp(only, "tree")) rc |= bench("tree", 10, false, frames);

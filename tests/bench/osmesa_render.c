@@ -32,6 +32,7 @@
 
 #include "render/rast.h"
 #include "scenes/scene.h"
+#include "tests/bench/render_args.h"
 
 #define SIDE 512
 
@@ -234,13 +235,9 @@ static int compare(const char *name, int size, bool two_sided, int frames, OSMes
 
 /* Set up llvmpipe with one thread, then compare on both scenes. */
 int main(int argc, char **argv) {
-    int frames = argc > 1 ? atoi(argv[1]) : 15;
-    if (frames < 1) frames = 1;
-    const char *only = argc > 2 ? argv[2] : NULL;
-    if (only && strcmp(only, "teapot") && strcmp(only, "tree")) {
-        fprintf(stderr, "osmesa_render: scene '%s': expected teapot or tree\n", only);
-        return 2;
-    }
+    int frames;
+    const char *only;
+    if (render_args(argc, argv, "osmesa_render", &frames, &only)) return 2;
     setenv("LP_NUM_THREADS", "1", 1);
     setenv("GALLIUM_DRIVER", "llvmpipe", 1);
     OSMesaContext gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
