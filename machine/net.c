@@ -542,11 +542,9 @@ static void process_grants(net *n) {
         if (!n->grant_head) n->grant_tail = NULL;
         flow *f = w->f;
         int k = w->k;
-        if (k == f->len - 1) {
-            advance(n, w, k); /* may give the flow back */
-            continue;
-        }
+        bool last = k == f->len - 1; /* read first: advance then gives the flow back */
         advance(n, w, k);
+        if (last) continue;
         const lane *l = lane_of(n, route_at(f, k), w->lane[(unsigned)k & w->mask]);
         w->k++;
         if (l->drainer != w) { /* behind another tail: drained() goes on */

@@ -184,8 +184,8 @@ static nx_msg *new_msg(machine *m) {
     return msg;
 }
 
-/* Free a message's payload and give the record back to the pool; its
- * machine pointer cleared marks it free (machine_destroy). */
+/* Free a message's payload and give the record back to the pool, marked
+ * no longer live (machine_destroy walks the pool for the live ones). */
 static void free_msg(machine *m, nx_msg *msg) {
     m->live--;
     free(msg->payload);
@@ -616,7 +616,6 @@ static void start_send(nx_node *n, nx_req *r, long id, long type, void *buf, siz
     msg->type = type;
     msg->sys = sys;
     msg->host_bytes = host_bytes;
-    msg->xfer.bytes = sim_bytes;
     if (host_bytes) {
         if (flags & NX_GIVE) {
             msg->payload = buf;

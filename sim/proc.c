@@ -88,6 +88,15 @@ static inline void resume(sim_engine *eng, sim_proc *p) {
 /* Hand the CPU back to the engine; returns when an event resumes p. */
 static inline void yield(sim_proc *p) { sim_ctx_switch(&p->ctx, &p->eng->main_ctx); }
 
+/* Take a turn: p in `state`, resumed by fn at t; the resumption carries
+ * where p's saved registers will be (near this frame) as the loop's
+ * prefetch hint. */
+static inline void turn(sim_proc *p, sim_time t, sim_pstate state, sim_event_fn fn) {
+    p->state = state;
+    sim_push_resume(p->eng, p, t, fn, __builtin_frame_address(0));
+    yield(p);
+}
+
 /* The body's frame: run it, then finish at the local clock. */
 static void proc_main(void *arg) {
     sim_proc *p = arg;
@@ -184,13 +193,10 @@ void sim_sync(sim_proc *p) {
     if (p->poll_pending) {
         /* nothing but fruitless polls since the last one: still polling */
         p->poll_pending = false;
-        p->state = SIM_P_POLLING;
-        sim_push_resume(p->eng, p, p->clock, sim_ev_poll, __builtin_frame_address(0));
+        turn(p, p->clock, SIM_P_POLLING, sim_ev_poll);
     } else {
-        p->state = SIM_P_SLEEPING;
-        sim_push_resume(p->eng, p, p->clock, sim_ev_wake, __builtin_frame_address(0));
+        turn(p, p->clock, SIM_P_SLEEPING, sim_ev_wake);
     }
-    yield(p);
 }
 
 /* Carry on without a turn when nothing before safe_until can reach the
@@ -210,9 +216,7 @@ void sim_sync_to(sim_proc *p, sim_time t) {
         sim_fatal("process '%s' synced to %lld ps, after its clock %lld ps", p->name, (long long)t,
                   (long long)p->clock);
     sim_time clock = p->clock;
-    p->state = SIM_P_SLEEPING;
-    sim_push_resume(p->eng, p, t, sim_ev_wake, __builtin_frame_address(0));
-    yield(p);
+    turn(p, t, SIM_P_SLEEPING, sim_ev_wake);
     p->clock = clock;
 }
 
@@ -229,9 +233,7 @@ void sim_poll_yield(sim_proc *p, sim_time dt, const char *why) {
     must_be_current(p, "sim_poll_yield");
     sim_charge(p, dt);
     copy_why(p, why);
-    p->state = SIM_P_POLLING;
-    sim_push_resume(p->eng, p, p->clock, sim_ev_poll, __builtin_frame_address(0));
-    yield(p);
+    turn(p, p->clock, SIM_P_POLLING, sim_ev_poll);
 }
 
 /* Charge dt for a poll that found nothing, without yielding; the next
