@@ -3,7 +3,8 @@
  * Every call that looks at shared state first brings the engine to the
  * node's local clock (catch_up), so that what it sees is the network at
  * the simulated time of the call; sim_wait does not yield when the clock
- * equals now, so "check, then wait" cannot miss a wake-up. Network
+ * equals now, so "check, then wait" cannot miss a wake-up; a call whose
+ * answer is known already skips it (skip_sync). Network
  * callbacks (delivery at the receiver, injection at the sender) run in
  * events and only move messages between queues, mark requests done and
  * signal the node's condition.
@@ -67,6 +68,17 @@ struct nx_req {
 };
 _Static_assert(sizeof(nx_req) <= 48, "nx_req grew past 48 bytes");
 
+/* The node's own changes of memory made at one place while its code ran
+ * ahead of the engine (a skipped sync): summed, with the highest the
+ * running sum reached (the first change that reached it), since nothing
+ * else can come between changes at one place. */
+typedef struct mem_step {
+    sim_place at;
+    int64_t mem, unexpected; /* net change                          */
+    int64_t rise;            /* highest running sum of mem changes  */
+    const char *rise_what;   /* the change that first reached it    */
+} mem_step;
+
 /* A polling node touches its descriptor on every turn, and with hundreds
  * of nodes taking turns the descriptor is cold each time: what a turn uses
  * (probe, state mark, charge) comes first, in the first lines of a
@@ -86,8 +98,11 @@ struct nx_node {
     void *arg;
     sim_cond cond;
     nx_req *posted_head, *posted_tail;
-    sim_time lag_to;    /* a sync skipped at this clock (skip_sync): where
-                           the node's code would be running, until settled */
+    sim_time lag_to; /* a sync skipped at this clock (skip_sync): where
+                        the node's code would be running, until settled */
+    mem_step *ahead; /* memory changes made ahead of the engine, in
+                        order, not yet reached by it (mem_change) */
+    int nahead, ahead_cap;
     nx_req **ids;       /* id - 1 -> request (NULL: free; &completed_send:
                            a send done, its record given back)     */
     const nx_req *held; /* the request msgwait/msgdone is in, kept whole */
@@ -132,6 +147,8 @@ struct machine {
 /* The network's callbacks (below). */
 static void on_injected(net_transfer *t, sim_time at, void *owner);
 static void on_delivered(net_transfer *t, sim_time at, void *owner);
+static void settle(nx_node *n);
+static void memory_reached(nx_node *n, const sim_place *before);
 
 /* Allocate the nodes and the network (nx.h). */
 machine *machine_create(sim_engine *eng, const machine_config *cfg, int rows, int cols) {
@@ -208,6 +225,7 @@ void machine_destroy(machine *m) {
     for (int i = 0; i < m->n; i++) {
         nx_node *n = &m->nodes[i];
         free(n->ids);
+        free(n->ahead);
         free(n->free_ids);
         free(n->take_buf);
         free(n->giving);
@@ -257,7 +275,10 @@ void machine_spawn(machine *m, nx_program prog, void *arg) {
 /* Spawn prog everywhere and run the engine; returns sim_run's status. */
 sim_status machine_run(machine *m, nx_program prog, void *arg) {
     machine_spawn(m, prog, arg);
-    return sim_run(m->eng);
+    sim_status st = sim_run(m->eng);
+    /* what the nodes did ahead comes after every arrival there was */
+    for (int i = 0; i < m->n; i++) memory_reached(&m->nodes[i], NULL);
+    return st;
 }
 
 /* The machine's own copy of the configuration. */
@@ -283,8 +304,15 @@ const char *nx_call_name(nx_call c) {
     return (unsigned)c < NX_NCALLS ? names[c] : "?";
 }
 
-/* A node's counters, owned by the machine. */
-const nx_stats *nx_node_stats(const nx_node *n) { return &n->st; }
+/* A node's counters, owned by the machine: at the engine's place, or, for
+ * the node itself, at its own (a skipped sync settled). */
+const nx_stats *nx_node_stats(nx_node *n) {
+    if (n->proc && sim_current(n->m->eng) == n->proc) {
+        settle(n);
+        memory_reached(n, NULL);
+    }
+    return &n->st;
+}
 
 /* Whether no node's memory peak went above node_bytes. */
 bool machine_fits(const machine *m) {
@@ -382,10 +410,11 @@ static void catch_up(nx_node *n) {
 }
 
 /* Whether a call whose answer is already known (a request completed
- * before now) may skip its catch_up: the node then runs on ahead of the
- * engine, as under sim_run_ahead, and remembers where the skipped sync
- * would have left it (settle). Not with observers, which see every call
- * in time order, nor without run-ahead. */
+ * before now, a message arrived) may skip its catch_up: the node then runs
+ * on ahead of the engine, as under sim_run_ahead, and remembers where the
+ * skipped sync would have left it, the place of its memory changes
+ * (mem_change). Not with observers, which see every call in time order,
+ * nor without run-ahead. */
 static bool skip_sync(nx_node *n) {
     machine *m = n->m;
     if (m->no_run_ahead || m->obs || !sim_run_ahead(n->proc, SIM_NEVER)) return false;
@@ -393,11 +422,67 @@ static bool skip_sync(nx_node *n) {
     return true;
 }
 
-/* Bring the engine to where a skipped sync would have left the node,
- * before what other nodes' events can see at a time (its memory, which
- * arrivals add to): done there, as without the skip. */
+/* Bring the engine to where a skipped sync would have left the node, for
+ * an answer that depends on what arrives until then (nx_mem_fits). */
 static void settle(nx_node *n) {
     if (n->lag_to > sim_now(n->m->eng)) sim_sync_to(n->proc, n->lag_to);
+}
+
+/* Apply one step of changes made ahead to the node's counters: first the
+ * peak, if the step's running sum went above it, then the net change. */
+static void apply_step(nx_node *n, const mem_step *s) {
+    int64_t used = (int64_t)n->st.mem_used;
+    if (s->rise != INT64_MIN && used + s->rise > (int64_t)n->st.mem_peak) {
+        n->st.mem_peak = (uint64_t)(used + s->rise);
+        n->st.mem_peak_what = s->rise_what;
+    }
+    n->st.mem_used = (uint64_t)(used + s->mem);
+    n->st.unexpected_bytes = (uint64_t)((int64_t)n->st.unexpected_bytes + s->unexpected);
+}
+
+/* Apply, in order, the changes made ahead whose place comes before
+ * `before` (all of them when it is NULL): the counters are then those of
+ * that place, and an arrival there adds to them. */
+static void memory_reached(nx_node *n, const sim_place *before) {
+    int k = 0;
+    while (k < n->nahead && (!before || sim_place_before(n->ahead[k].at, *before)))
+        apply_step(n, &n->ahead[k++]);
+    if (!k) return;
+    n->nahead -= k;
+    memmove(n->ahead, n->ahead + k, (size_t)n->nahead * sizeof *n->ahead);
+}
+
+/* A change of the node's memory (and of its unexpected bytes) by its own
+ * call, for `what` when it adds: applied at once when the node's code runs
+ * at the engine's place, else kept with the place of the skipped sync it
+ * runs ahead of, so that arrivals until then still come first, as they
+ * would have with the turn (the peak, and what reached it, unchanged). */
+static void mem_change(nx_node *n, int64_t mem, int64_t unexpected, const char *what) {
+    if (n->lag_to > sim_now(n->m->eng)) {
+        sim_place at = sim_place_sync(n->proc, n->lag_to);
+        mem_step *s = n->nahead ? &n->ahead[n->nahead - 1] : NULL;
+        if (!s || s->at.t != at.t || s->at.rank != at.rank) {
+            if (n->nahead == n->ahead_cap) {
+                int cap = n->ahead_cap ? 2 * n->ahead_cap : 4;
+                mem_step *a = realloc(n->ahead, (size_t)cap * sizeof *a);
+                if (!a) sim_no_memory("node %d's memory changes", n->rank);
+                n->ahead = a;
+                n->ahead_cap = cap;
+            }
+            s = &n->ahead[n->nahead++];
+            *s = (mem_step){.at = at, .rise = INT64_MIN};
+        }
+        s->mem += mem;
+        s->unexpected += unexpected;
+        if (s->mem > s->rise) {
+            s->rise = s->mem;
+            s->rise_what = what;
+        }
+        return;
+    }
+    memory_reached(n, NULL);
+    mem_step now = {.mem = mem, .unexpected = unexpected, .rise = mem, .rise_what = what};
+    apply_step(n, &now);
 }
 
 /* machine_mcycles_to_ps, without its 128-bit division when the clock
@@ -509,10 +594,8 @@ static nx_msg *find_unexpected(nx_node *n, long type, int from, bool sys, bool t
             if (prev) prev->next = msg->next;
             else n->unexp_head = msg->next;
             if (n->unexp_tail == msg) n->unexp_tail = prev;
-            if (!msg->sys) {
-                n->st.unexpected_bytes -= msg->xfer.bytes;
-                n->st.mem_used -= msg->xfer.bytes;
-            }
+            if (!msg->sys)
+                mem_change(n, -(int64_t)msg->xfer.bytes, -(int64_t)msg->xfer.bytes, NULL);
         }
         return msg;
     }
@@ -567,6 +650,11 @@ static void on_delivered(net_transfer *t, sim_time at, void *owner) {
         r->done = true;
         sim_signal_all(m->eng, &n->cond);
         return;
+    }
+    /* what the node did ahead at places before this one comes first */
+    if (n->nahead) {
+        sim_place here = sim_place_now(m->eng);
+        memory_reached(n, &here);
     }
     msg->next = NULL;
     if (n->unexp_tail) n->unexp_tail->next = msg;
@@ -738,8 +826,13 @@ static size_t complete_recv(nx_node *n, nx_msg *msg, void *buf, size_t maxbytes,
  * NULL `why` stands for "crecv(TYPE)", written only when the call waits. */
 static size_t recv_blocking(nx_node *n, long type, int from, bool sys, void *buf, size_t maxbytes,
                             bool take, nx_call call, const char *why) {
-    catch_up(n);
-    nx_msg *msg = find_unexpected(n, type, from, sys, true);
+    /* A message that has arrived already is the one a catch_up would find
+     * first (arrivals only append): the node takes it on ahead. */
+    nx_msg *msg = NULL;
+    if (!(sim_clock(n->proc) > sim_now(n->m->eng) && n->unexp_head &&
+          find_unexpected(n, type, from, sys, false) && skip_sync(n)))
+        catch_up(n);
+    msg = find_unexpected(n, type, from, sys, true);
     if (!msg) {
         char text[64], t[32];
         if (!why) {
@@ -1002,23 +1095,28 @@ void nx_set_state(nx_node *n, const char *label) {
     sim_mark_state(n->proc, label);
 }
 
-/* Declare bytes in use for `what`; returns whether the node still fits
- * (going above is recorded, not an error). */
-bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what) {
-    settle(n);
+/* Declare bytes in use for `what` (going above node_bytes is recorded,
+ * not an error). */
+void nx_mem_charge(nx_node *n, uint64_t bytes, const char *what) {
     n->declared += bytes;
-    mem_add(n, bytes, what);
+    mem_change(n, (int64_t)bytes, 0, what);
+}
+
+/* Whether the node's memory in use fits node_bytes at its place: an
+ * answer that waits for the engine to reach it. */
+bool nx_mem_fits(nx_node *n) {
+    settle(n);
+    memory_reached(n, NULL);
     return n->st.mem_used <= n->m->cfg.mem.node_bytes;
 }
 
 /* Free declared bytes; aborts the run when releasing more than declared. */
 void nx_mem_release(nx_node *n, uint64_t bytes) {
-    settle(n);
     if (bytes > n->declared)
         sim_abort(n->proc,
                   "nx_mem_release: node %d releases %" PRIu64 " bytes, "
                   "only %" PRIu64 " declared",
                   n->rank, bytes, n->declared);
     n->declared -= bytes;
-    n->st.mem_used -= bytes;
+    mem_change(n, -(int64_t)bytes, 0, NULL);
 }

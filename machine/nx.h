@@ -113,7 +113,10 @@ typedef struct nx_stats {
     uint64_t unexpected_bytes, unexpected_peak;
 } nx_stats;
 
-const nx_stats *nx_node_stats(const nx_node *n);
+/* A node's counters: as of the engine's place; for the running node
+ * itself, as of its own (it may wait for the engine to get there); after
+ * machine_run, final. */
+const nx_stats *nx_node_stats(nx_node *n);
 
 /* Whether every node stayed within node_bytes. */
 bool machine_fits(const machine *m);
@@ -206,9 +209,12 @@ void nx_charge_work(nx_node *n, uint64_t count, machine_mcycles cost);
 void nx_set_state(nx_node *n, const char *label);
 
 /* Declare `bytes` of node memory in use for `what` (a static string), or
- * free them. Returns whether the node still fits. */
-bool nx_mem_charge(nx_node *n, uint64_t bytes, const char *what);
+ * free them. Neither takes a turn. */
+void nx_mem_charge(nx_node *n, uint64_t bytes, const char *what);
 void nx_mem_release(nx_node *n, uint64_t bytes);
+/* Whether the node's memory in use fits node_bytes now (a question about
+ * arrivals, so it brings the engine to the node's place first). */
+bool nx_mem_fits(nx_node *n);
 
 /* ---- observation (optional) ---------------------------------------- */
 

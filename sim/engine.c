@@ -104,6 +104,17 @@ void sim_set_hooks(sim_engine *eng, const sim_hooks *hooks) {
 /* The engine's clock: the time of the event being executed. */
 sim_time sim_now(const sim_engine *eng) { return eng->now; }
 
+/* The running event's place: its time and rank (sim.h). */
+sim_place sim_place_now(const sim_engine *eng) { return (sim_place){eng->now, eng->now_rank}; }
+
+/* Where a sync of p at t would resume it, ranked as sim_push_resume ranks
+ * it (without taking a sequence number). */
+sim_place sim_place_sync(const sim_proc *p, sim_time t) {
+    const sim_engine *eng = p->eng;
+    return (sim_place){t, t > eng->now ? SIM_RANK_RESUME | (uint64_t)p->index
+                                       : SIM_RANK_SAME | eng->q.seq};
+}
+
 /* Number of events executed so far (cancelled ones do not count). */
 uint64_t sim_events_executed(const sim_engine *eng) { return eng->executed; }
 
@@ -269,6 +280,7 @@ sim_status sim_run(sim_engine *eng) {
             break;
         }
         sim_time t = k->t;
+        uint64_t rank = k->seq;
         next_t = t;
         if (__builtin_expect(t > limit, 0)) {
             st = SIM_TIME_LIMIT;
@@ -310,6 +322,7 @@ sim_status sim_run(sim_engine *eng) {
             __builtin_prefetch(next->arg);
         }
         eng->now = t;
+        eng->now_rank = rank;
         eng->executed++;
         fn(eng, arg, data);
     }

@@ -82,6 +82,23 @@ void sim_set_hooks(sim_engine *eng, const sim_hooks *hooks);
 sim_time sim_now(const sim_engine *eng); /* the engine's clock */
 uint64_t sim_events_executed(const sim_engine *eng);
 
+/* A place in a run's order: events and turns run in (t, rank) order (the
+ * tie rule, docs/engine.md), so two places compare as pairs. */
+typedef struct sim_place {
+    sim_time t;
+    uint64_t rank;
+} sim_place;
+/* The place of the event running now (a process's turn included). */
+sim_place sim_place_now(const sim_engine *eng);
+/* [proc] The place a sync of p at t > now would resume it at: what a
+ * layer that lets p run on ahead without the turn keeps as the place of
+ * what p then does (sim_run_ahead, sim_sync_to). */
+sim_place sim_place_sync(const sim_proc *p, sim_time t);
+/* Whether place a comes before place b. */
+static inline bool sim_place_before(sim_place a, sim_place b) {
+    return a.t < b.t || (a.t == b.t && a.rank < b.rank);
+}
+
 /* Schedule fn(eng, arg, data) at absolute time `at` (>= sim_now). */
 sim_event_id sim_schedule(sim_engine *eng, sim_time at, sim_event_fn fn, void *arg, uint64_t data);
 /* Cancel a pending event; false when it already ran or was cancelled. */

@@ -50,6 +50,7 @@ struct sim_proc {
 
 struct sim_engine {
     sim_time now;
+    uint64_t now_rank; /* the running event's rank (sim_place_now) */
     sim_queue q;
     uint64_t executed;
     sim_config cfg;

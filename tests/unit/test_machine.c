@@ -266,9 +266,10 @@ Test(machine_nx, time_outside_every_state_is_measured) {
 
 static void mem_prog(nx_node *me, void *arg) {
     uint64_t *mb = arg;
-    cr_assert(nx_mem_charge(me, 4u << 20, "frame buffer"));
-    bool fits = nx_mem_charge(me, mb[nx_mynode(me)] << 20, "triangles");
-    cr_assert_eq(fits, 2 + 4 + mb[nx_mynode(me)] <= 16);
+    nx_mem_charge(me, 4u << 20, "frame buffer");
+    cr_assert(nx_mem_fits(me));
+    nx_mem_charge(me, mb[nx_mynode(me)] << 20, "triangles");
+    cr_assert_eq(nx_mem_fits(me), 2 + 4 + mb[nx_mynode(me)] <= 16);
     nx_mem_release(me, mb[nx_mynode(me)] << 20);
 }
 
@@ -627,7 +628,7 @@ static void lag_prog(nx_node *me, void *arg) {
         nx_charge_cycles(me, 400 * 1000);   /* 10 ms more, past node 2's fourth */
         nx_msgwait(me, a);                  /* no turn: the engine stays at 25 ms */
         while (!nx_msgdone(me, b)) continue;
-        cr_assert(nx_mem_charge(me, 5000, "a test buffer")); /* at 35 ms, as with the turn */
+        nx_mem_charge(me, 5000, "a test buffer"); /* at 35 ms, as with the turn */
         nx_charge_cycles(me, 1000);
         nx_mem_release(me, 5000);
         nx_msgwait(me, c); /* no turn, twice: the crecv takes the one */
@@ -660,4 +661,61 @@ Test(machine_nx, a_wait_on_a_completed_send_skips_its_turn_and_changes_nothing) 
                  "peak %llu", (unsigned long long)ahead->st[0].mem_peak);
     cr_assert_eq(e_off, e_turns);
     cr_assert_lt(e_ahead, e_turns, "the waits took no turn");
+}
+
+/* ---- a receive of a message already there (no turn) --------------- */
+
+/* Node 0 wakes for node 1's type-5 message with node 1's type-3 one
+ * already waiting beside it, computes 35 ms ahead of the engine, then
+ * takes the type-3 message (it is there: no turn), declares and frees a
+ * buffer, and waits for node 1's type-7 message (sent at 45 ms), while
+ * node 2's five messages arrive into its memory as unexpected ones at
+ * about 0, 10, 20, 30 and 40 ms. With the turn, the buffer is declared at
+ * 35 ms over the first four and freed before the fifth. Declared where
+ * the engine stands (before node 2's second) the peak would be lower;
+ * left until the node's next change (after the fifth) it would be higher:
+ * the place of the node's changes is its skipped turn's. */
+static void early_recv_prog(nx_node *me, void *arg) {
+    lag_log *log = arg;
+    int r = nx_mynode(me);
+    char data[2000] = {0};
+    if (r == 0) {
+        nx_crecv(me, 5, data, sizeof data); /* a turn, a wait */
+        nx_charge_cycles(me, 1400 * 1000);  /* 35 ms */
+        nx_crecv(me, 3, data, sizeof data); /* there already: no turn */
+        nx_mem_charge(me, 5000, "a test buffer");
+        nx_charge_cycles(me, 1000);
+        nx_mem_release(me, 5000);
+        nx_crecv(me, 7, data, sizeof data); /* a turn, a wait past the fifth */
+        for (int k = 0; k < 5; k++) nx_crecv(me, 9, data, sizeof data);
+    } else if (r == 1) {
+        nx_csend(me, 3, data, 100, 0);
+        nx_csend(me, 5, data, 10, 0);
+        nx_charge_cycles(me, 1800 * 1000); /* 45 ms */
+        nx_csend(me, 7, data, 10, 0);
+    } else {
+        for (int k = 0; k < 5; k++) {
+            nx_csend(me, 9, data, sizeof data, 0);
+            nx_charge_cycles(me, 400 * 1000);
+        }
+    }
+    log->st[r] = *nx_node_stats(me);
+    log->clock[r] = nx_clock(me);
+}
+
+Test(machine_nx, a_receive_of_a_message_already_there_skips_its_turn_and_changes_nothing) {
+    static lag_log logs[3];
+    uint64_t ev[3];
+    run_three_ways(early_recv_prog, logs, sizeof *logs, 3, ev); /* the same stats and clocks */
+    const lag_log *ahead = &logs[AHEAD];
+    machine_config c = load_delta();
+    uint64_t base = c.mem.reserve_bytes + c.mem.program_bytes;
+    cr_assert_eq(ahead->st[0].mem_peak, base + 5000 + 4 * 2000, "peak %llu",
+                 (unsigned long long)ahead->st[0].mem_peak);
+    cr_assert_str_eq(ahead->st[0].mem_peak_what, "a test buffer");
+    cr_assert_eq(ahead->st[0].mem_used, base);
+    cr_assert_eq(ahead->st[0].unexpected_peak, 5 * 2000, "unexpected peak %llu",
+                 (unsigned long long)ahead->st[0].unexpected_peak);
+    cr_assert_eq(ev[NO_RUN_AHEAD], ev[HOOKED]);
+    cr_assert_lt(ev[AHEAD], ev[HOOKED], "the receives took no turn");
 }

@@ -87,6 +87,39 @@ Test(sim_proc, sync_at_now_lets_pending_events_run_first) {
     sim_destroy(eng);
 }
 
+/* sim_place: the place a process is told a sync at t would resume it at
+ * is the place it then runs at; an event scheduled for t earlier comes
+ * before it, one scheduled at t itself after it. */
+static sim_place seen_first, seen_later;
+static void place_event(sim_engine *eng, void *arg, uint64_t data) {
+    (void)data;
+    *(sim_place *)arg = sim_place_now(eng);
+}
+
+static void placed(sim_proc *p, void *arg) {
+    sim_place *told = arg;
+    sim_engine *eng = sim_proc_engine(p);
+    sim_schedule(eng, 10, place_event, &seen_first, 0);
+    sim_charge(p, 10);
+    *told = sim_place_sync(p, 10);
+    sim_sync(p);
+    cr_assert(sim_place_now(eng).t == told->t && sim_place_now(eng).rank == told->rank,
+              "resumed where it was told");
+    sim_schedule(eng, 10, place_event, &seen_later, 0);
+    sim_sync(p); /* at now: after the event just scheduled */
+}
+
+Test(sim_proc, a_sync_resumes_at_the_place_it_was_told) {
+    sim_engine *eng = sim_create(NULL);
+    sim_place told;
+    sim_spawn(eng, "p", placed, &told, 0);
+    cr_assert_eq(sim_run(eng), SIM_DONE);
+    cr_assert(sim_place_before(seen_first, told));
+    cr_assert(sim_place_before(told, seen_later));
+    cr_assert_not(sim_place_before(told, told));
+    sim_destroy(eng);
+}
+
 static void named(sim_proc *p, void *arg) {
     (void)arg;
     char buf[32];
