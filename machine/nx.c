@@ -101,8 +101,9 @@ struct nx_node {
     sim_time lag_to; /* a sync skipped at this clock (skip_sync): where
                         the node's code would be running, until settled */
     mem_step *ahead; /* memory changes made ahead of the engine, in
-                        order, not yet reached by it (mem_change) */
-    int nahead, ahead_cap;
+                        order, not yet reached by it (mem_change): those
+                        in [ahead_head, nahead) */
+    int ahead_head, nahead, ahead_cap;
     nx_req **ids;       /* id - 1 -> request (NULL: free; &completed_send:
                            a send done, its record given back)     */
     const nx_req *held; /* the request msgwait/msgdone is in, kept whole */
@@ -444,12 +445,10 @@ static void apply_step(nx_node *n, const mem_step *s) {
  * `before` (all of them when it is NULL): the counters are then those of
  * that place, and an arrival there adds to them. */
 static void memory_reached(nx_node *n, const sim_place *before) {
-    int k = 0;
-    while (k < n->nahead && (!before || sim_place_before(n->ahead[k].at, *before)))
-        apply_step(n, &n->ahead[k++]);
-    if (!k) return;
-    n->nahead -= k;
-    memmove(n->ahead, n->ahead + k, (size_t)n->nahead * sizeof *n->ahead);
+    while (n->ahead_head < n->nahead &&
+           (!before || sim_place_before(n->ahead[n->ahead_head].at, *before)))
+        apply_step(n, &n->ahead[n->ahead_head++]);
+    if (n->ahead_head == n->nahead) n->ahead_head = n->nahead = 0;
 }
 
 /* A change of the node's memory (and of its unexpected bytes) by its own
@@ -459,9 +458,17 @@ static void memory_reached(nx_node *n, const sim_place *before) {
  * would have with the turn (the peak, and what reached it, unchanged). */
 static void mem_change(nx_node *n, int64_t mem, int64_t unexpected, const char *what) {
     if (n->lag_to > sim_now(n->m->eng)) {
+        /* nothing to keep (an empty message's): it could not raise the
+         * peak, nor change what an arrival adds to */
+        if (!mem && !unexpected) return;
         sim_place at = sim_place_sync(n->proc, n->lag_to);
-        mem_step *s = n->nahead ? &n->ahead[n->nahead - 1] : NULL;
+        mem_step *s = n->nahead > n->ahead_head ? &n->ahead[n->nahead - 1] : NULL;
         if (!s || s->at.t != at.t || s->at.rank != at.rank) {
+            if (n->ahead_head > 0 && n->nahead == n->ahead_cap) {
+                n->nahead -= n->ahead_head;
+                memmove(n->ahead, n->ahead + n->ahead_head, (size_t)n->nahead * sizeof *n->ahead);
+                n->ahead_head = 0;
+            }
             if (n->nahead == n->ahead_cap) {
                 int cap = n->ahead_cap ? 2 * n->ahead_cap : 4;
                 mem_step *a = realloc(n->ahead, (size_t)cap * sizeof *a);
@@ -652,7 +659,7 @@ static void on_delivered(net_transfer *t, sim_time at, void *owner) {
         return;
     }
     /* what the node did ahead at places before this one comes first */
-    if (n->nahead) {
+    if (n->ahead_head < n->nahead) {
         sim_place here = sim_place_now(m->eng);
         memory_reached(n, &here);
     }
