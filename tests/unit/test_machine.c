@@ -610,6 +610,29 @@ typedef struct lag_log {
     sim_time clock[3];
 } lag_log;
 
+/* Node 2 of the skipped-turn tests: `count` messages of 2,000 bytes to
+ * node 0, 10 ms apart (the first at once). */
+static void send_every_10ms(nx_node *me, int count, char *data) {
+    for (int k = 0; k < count; k++) {
+        nx_csend(me, 9, data, 2000, 0);
+        nx_charge_cycles(me, 400 * 1000);
+    }
+}
+
+/* A skipped-turn test's node records its counters and clock at its end. */
+static void log_end(lag_log *log, nx_node *me) {
+    log->st[nx_mynode(me)] = *nx_node_stats(me);
+    log->clock[nx_mynode(me)] = nx_clock(me);
+}
+
+/* Run a skipped-turn test's program the three ways on 1 x 3 (their
+ * counters and clocks must agree); the log of the run ahead. */
+static const lag_log *run_lag(nx_program prog, uint64_t ev[3]) {
+    static lag_log logs[3];
+    run_three_ways(prog, logs, sizeof *logs, 3, ev);
+    return &logs[AHEAD];
+}
+
 /* Node 0 sends, computes past the send's injection, waits for it (done
  * already: no turn needed), then declares memory while node 2's messages
  * arrive into its memory as unexpected ones; the declaration must happen
@@ -637,20 +660,14 @@ static void lag_prog(nx_node *me, void *arg) {
     } else if (r == 1) {
         for (int k = 0; k < 4; k++) nx_crecv(me, 3, data, sizeof data);
     } else {
-        for (int k = 0; k < 4; k++) {
-            nx_csend(me, 9, data, sizeof data, 0);
-            nx_charge_cycles(me, 400 * 1000);
-        }
+        send_every_10ms(me, 4, data);
     }
-    log->st[r] = *nx_node_stats(me);
-    log->clock[r] = nx_clock(me);
+    log_end(log, me);
 }
 
 Test(machine_nx, a_wait_on_a_completed_send_skips_its_turn_and_changes_nothing) {
-    static lag_log logs[3];
     uint64_t ev[3];
-    run_three_ways(lag_prog, logs, sizeof *logs, 3, ev); /* the same stats and clocks */
-    const lag_log *ahead = &logs[AHEAD];
+    const lag_log *ahead = run_lag(lag_prog, ev);
     uint64_t e_ahead = ev[AHEAD], e_turns = ev[HOOKED], e_off = ev[NO_RUN_AHEAD];
     /* declared where the skipped turn would have been, at 35 ms, the
      * buffer overlaps node 2's second, third and fourth messages, waiting
@@ -694,20 +711,14 @@ static void early_recv_prog(nx_node *me, void *arg) {
         nx_charge_cycles(me, 1800 * 1000); /* 45 ms */
         nx_csend(me, 7, data, 10, 0);
     } else {
-        for (int k = 0; k < 5; k++) {
-            nx_csend(me, 9, data, sizeof data, 0);
-            nx_charge_cycles(me, 400 * 1000);
-        }
+        send_every_10ms(me, 5, data);
     }
-    log->st[r] = *nx_node_stats(me);
-    log->clock[r] = nx_clock(me);
+    log_end(log, me);
 }
 
 Test(machine_nx, a_receive_of_a_message_already_there_skips_its_turn_and_changes_nothing) {
-    static lag_log logs[3];
     uint64_t ev[3];
-    run_three_ways(early_recv_prog, logs, sizeof *logs, 3, ev); /* the same stats and clocks */
-    const lag_log *ahead = &logs[AHEAD];
+    const lag_log *ahead = run_lag(early_recv_prog, ev);
     machine_config c = load_delta();
     uint64_t base = c.mem.reserve_bytes + c.mem.program_bytes;
     cr_assert_eq(ahead->st[0].mem_peak, base + 5000 + 4 * 2000, "peak %llu",
