@@ -20,6 +20,16 @@ CC := gcc
 endif
 
 BUILD   ?= build/$(notdir $(CC))$(subst -,,$(OPT))-$(CTX)$(if $(SAN),-$(SAN))
+
+# Link-time optimization in gcc's optimized builds: the event loop, the
+# network and NX call one another across files on every event, and a
+# large mesh's frame runs about 4 % faster with it (docs/performance.md).
+# Host speed only: every build gives the same results, which the golden
+# check runs in each configuration. Not at -O0, not under the sanitizers,
+# not with clang (its LTO wants a linker plugin of its own); LTO= turns
+# it off.
+LTO ?= $(if $(filter-out -O0,$(OPT)),$(if $(SAN),,$(if $(filter gcc%,$(notdir $(CC))),-flto=auto)))
+AR_LIB := $(if $(LTO),gcc-ar,ar)
 PKGS    := cglm OpenEXR libpng inih gsl zlib
 
 CFLAGS_BASE = -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -g \
@@ -37,8 +47,8 @@ endif
 # the packages before anything asks for their flags.
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
 PKG_LIBS   = $(shell pkg-config --libs cglm libpng inih gsl zlib) -lOpenEXRCore -lm -lpthread
-CFLAGS     = $(CFLAGS_BASE) $(PKG_CFLAGS) $(EXTRA_CFLAGS)
-LDLIBS     = $(LDFLAGS_SAN) $(PKG_LIBS)
+CFLAGS     = $(CFLAGS_BASE) $(LTO) $(PKG_CFLAGS) $(EXTRA_CFLAGS)
+LDLIBS     = $(LDFLAGS_SAN) $(LTO) $(PKG_LIBS)
 
 LIB_DIRS  := io sim machine render compose scenes observers experiments
 LIB_SRC   := $(foreach d,$(LIB_DIRS),$(wildcard $(d)/*.c))
@@ -84,7 +94,7 @@ $(BUILD)/deltasim: $(CLI_OBJ) $(LIB_A)
 $(LIB_A): $(LIB_OBJ)
 	@rm -f $@
 	$(if $(Q),@echo "  AR      $@")
-	$(Q)ar rcs $@ $^
+	$(Q)$(AR_LIB) rcs $@ $^
 
 # Compile lines are short unless V=1.
 Q := $(if $(V),,@)
