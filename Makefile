@@ -19,17 +19,18 @@ ifeq ($(origin CC),default)
 CC := gcc
 endif
 
-BUILD   ?= build/$(notdir $(CC))$(subst -,,$(OPT))-$(CTX)$(if $(SAN),-$(SAN))
-
 # Link-time optimization in gcc's optimized builds: the event loop, the
 # network and NX call one another across files on every event, and a
 # large mesh's frame runs about 4 % faster with it (docs/performance.md).
 # Host speed only: every build gives the same results, which the golden
 # check runs in each configuration. Not at -O0, not under the sanitizers,
 # not with clang (its LTO wants a linker plugin of its own); LTO= turns
-# it off.
-LTO ?= $(if $(filter-out -O0,$(OPT)),$(if $(SAN),,$(if $(filter gcc%,$(notdir $(CC))),-flto=auto)))
+# it off, in a build directory of its own (its objects are not LTO's).
+LTO_DEFAULT := $(if $(filter-out -O0,$(OPT)),$(if $(SAN),,$(if $(filter gcc%,$(notdir $(CC))),-flto=auto)))
+LTO ?= $(LTO_DEFAULT)
 AR_LIB := $(if $(LTO),gcc-ar,ar)
+
+BUILD   ?= build/$(notdir $(CC))$(subst -,,$(OPT))-$(CTX)$(if $(SAN),-$(SAN))$(if $(LTO_DEFAULT),$(if $(LTO),,-nolto))
 PKGS    := cglm OpenEXR libpng inih gsl zlib
 
 CFLAGS_BASE = -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -g \

@@ -441,6 +441,13 @@ static void apply_step(nx_node *n, const mem_step *s) {
     n->st.unexpected_bytes = (uint64_t)((int64_t)n->st.unexpected_bytes + s->unexpected);
 }
 
+/* Apply one change at the engine's place: the peak if it adds above it
+ * (for `what`), the counters. */
+static void apply_now(nx_node *n, int64_t mem, int64_t unexpected, const char *what) {
+    mem_step now = {.mem = mem, .unexpected = unexpected, .rise = mem, .rise_what = what};
+    apply_step(n, &now);
+}
+
 /* Apply, in order, the changes made ahead whose place comes before
  * `before` (all of them when it is NULL): the counters are then those of
  * that place, and an arrival there adds to them. */
@@ -488,8 +495,7 @@ static void mem_change(nx_node *n, int64_t mem, int64_t unexpected, const char *
         return;
     }
     memory_reached(n, NULL);
-    mem_step now = {.mem = mem, .unexpected = unexpected, .rise = mem, .rise_what = what};
-    apply_step(n, &now);
+    apply_now(n, mem, unexpected, what);
 }
 
 /* machine_mcycles_to_ps, without its 128-bit division when the clock
@@ -515,15 +521,6 @@ static void wait_flag(nx_node *n, const bool *flag, nx_call call, const char *wh
     sim_time t0 = sim_clock(n->proc);
     while (!*flag) sim_wait(n->proc, &n->cond, SIM_NEVER, why);
     n->st.blocked_ps[call] += sim_clock(n->proc) - t0;
-}
-
-/* Memory bookkeeping shared by declared buffers and unexpected messages. */
-static void mem_add(nx_node *n, uint64_t bytes, const char *what) {
-    n->st.mem_used += bytes;
-    if (n->st.mem_used > n->st.mem_peak) {
-        n->st.mem_peak = n->st.mem_used;
-        n->st.mem_peak_what = what;
-    }
 }
 
 /* "type 7" or "any type", for reports. */
@@ -591,22 +588,22 @@ static bool matches(long type, int from, bool sys, const nx_msg *msg) {
            (from < 0 || from == msg->xfer.src);
 }
 
-/* The earliest arrived unexpected message that matches; unlinked (and its
- * memory released) when `take` is set. */
-static nx_msg *find_unexpected(nx_node *n, long type, int from, bool sys, bool take) {
-    nx_msg *prev = NULL;
-    for (nx_msg *msg = n->unexp_head; msg; prev = msg, msg = msg->next) {
-        if (!matches(type, from, sys, msg)) continue;
-        if (take) {
-            if (prev) prev->next = msg->next;
-            else n->unexp_head = msg->next;
-            if (n->unexp_tail == msg) n->unexp_tail = prev;
-            if (!msg->sys)
-                mem_change(n, -(int64_t)msg->xfer.bytes, -(int64_t)msg->xfer.bytes, NULL);
-        }
-        return msg;
-    }
+/* The earliest arrived unexpected message that matches, and the one
+ * before it in the queue (NULL: it is the first) in *prev. */
+static nx_msg *find_unexpected(const nx_node *n, long type, int from, bool sys, nx_msg **prev) {
+    *prev = NULL;
+    for (nx_msg *msg = n->unexp_head; msg; *prev = msg, msg = msg->next)
+        if (matches(type, from, sys, msg)) return msg;
     return NULL;
+}
+
+/* Unlink msg (found after prev) from the unexpected queue and release its
+ * memory. */
+static void take_unexpected(nx_node *n, nx_msg *msg, nx_msg *prev) {
+    if (prev) prev->next = msg->next;
+    else n->unexp_head = msg->next;
+    if (n->unexp_tail == msg) n->unexp_tail = prev;
+    if (!msg->sys) mem_change(n, -(int64_t)msg->xfer.bytes, -(int64_t)msg->xfer.bytes, NULL);
 }
 
 /* Append a receive to the node's posted list (matched in posting order). */
@@ -668,10 +665,9 @@ static void on_delivered(net_transfer *t, sim_time at, void *owner) {
     else n->unexp_head = msg;
     n->unexp_tail = msg;
     if (!msg->sys) {
-        n->st.unexpected_bytes += msg->xfer.bytes;
+        apply_now(n, (int64_t)msg->xfer.bytes, (int64_t)msg->xfer.bytes, "unexpected messages");
         if (n->st.unexpected_bytes > n->st.unexpected_peak)
             n->st.unexpected_peak = n->st.unexpected_bytes;
-        mem_add(n, msg->xfer.bytes, "unexpected messages");
     }
 }
 
@@ -834,13 +830,18 @@ static size_t complete_recv(nx_node *n, nx_msg *msg, void *buf, size_t maxbytes,
 static size_t recv_blocking(nx_node *n, long type, int from, bool sys, void *buf, size_t maxbytes,
                             bool take, nx_call call, const char *why) {
     /* A message that has arrived already is the one a catch_up would find
-     * first (arrivals only append): the node takes it on ahead. */
-    nx_msg *msg = NULL;
-    if (!(sim_clock(n->proc) > sim_now(n->m->eng) && n->unexp_head &&
-          find_unexpected(n, type, from, sys, false) && skip_sync(n)))
+     * first, after the same one (arrivals only append): the node takes it
+     * on ahead, or after the turn when it may not skip it. */
+    nx_msg *prev = NULL, *msg = NULL;
+    if (sim_clock(n->proc) > sim_now(n->m->eng) && n->unexp_head)
+        msg = find_unexpected(n, type, from, sys, &prev);
+    if (!msg || !skip_sync(n)) {
         catch_up(n);
-    msg = find_unexpected(n, type, from, sys, true);
-    if (!msg) {
+        if (!msg) msg = find_unexpected(n, type, from, sys, &prev);
+    }
+    if (msg) {
+        take_unexpected(n, msg, prev);
+    } else {
         char text[64], t[32];
         if (!why) {
             snprintf(text, sizeof text, "crecv(%s)", type_text(type, t, sizeof t));
@@ -895,8 +896,9 @@ static long irecv_common(nx_node *n, long type, void *buf, size_t maxbytes, bool
     r->buf = buf;
     r->maxbytes = maxbytes;
     r->take = take;
-    nx_msg *msg = find_unexpected(n, type, -1, false, true);
+    nx_msg *prev, *msg = find_unexpected(n, type, -1, false, &prev);
     if (msg) {
+        take_unexpected(n, msg, prev);
         r->msg = msg;
         r->done = true;
     } else {
@@ -987,7 +989,7 @@ int nx_iprobe(nx_node *n, long type) {
         if (!ahead) sim_sync(n->proc);
     }
     /* with no message anywhere, none is waiting here either */
-    nx_msg *msg = m->live > 0 ? find_unexpected(n, type, -1, false, false) : NULL;
+    nx_msg *prev, *msg = m->live > 0 ? find_unexpected(n, type, -1, false, &prev) : NULL;
     n->st.nx_cpu_ps += cost;
     if (msg) {
         sim_charge(n->proc, cost);
