@@ -111,8 +111,7 @@ sim_place sim_place_now(const sim_engine *eng) { return (sim_place){eng->now, en
  * it (without taking a sequence number). */
 sim_place sim_place_sync(const sim_proc *p, sim_time t) {
     const sim_engine *eng = p->eng;
-    return (sim_place){t, t > eng->now ? SIM_RANK_RESUME | (uint64_t)p->index
-                                       : SIM_RANK_SAME | eng->q.seq};
+    return (sim_place){t, t > eng->now ? sim_rank_own(p, t) : SIM_RANK_SAME | eng->q.seq};
 }
 
 /* Number of events executed so far (cancelled ones do not count). */

@@ -88,11 +88,29 @@ static inline void resume(sim_engine *eng, sim_proc *p) {
 /* Hand the CPU back to the engine; returns when an event resumes p. */
 static inline void yield(sim_proc *p) { sim_ctx_switch(&p->ctx, &p->eng->main_ctx); }
 
+/* Push p's held event (sim_schedule_ahead) into the queue at its place. */
+static void release_held(sim_proc *p) {
+    sim_queue_push_ranked(&p->eng->q, p->ahead_t, p->held_rank, p->held_fn, p->held_arg,
+                          p->held_data);
+    p->holding = false;
+}
+
 /* Take a turn: p in `state`, resumed by fn at t; the resumption carries
  * where p's saved registers will be (near this frame) as the loop's
  * prefetch hint. */
 static inline void turn(sim_proc *p, sim_time t, sim_pstate state, sim_event_fn fn) {
     p->state = state;
+    if (__builtin_expect(p->holding, 0)) {
+        /* the held event is the turn's own when it comes right before
+         * it: at the same time, and a wake (progress) like it */
+        if (t == p->ahead_t && fn == sim_ev_wake) {
+            p->carried = true;
+            p->holding = false;
+            p->ahead_sub--; /* the turn takes the held event's rank */
+        } else {
+            release_held(p);
+        }
+    }
     sim_push_resume(p->eng, p, t, fn, __builtin_frame_address(0));
     yield(p);
 }
@@ -121,7 +139,12 @@ void sim_ev_start(sim_engine *eng, void *arg, uint64_t data) {
 /* Event: wake a process (sync, sleep, signal). */
 void sim_ev_wake(sim_engine *eng, void *arg, uint64_t data) {
     (void)data;
-    resume(eng, arg);
+    sim_proc *p = arg;
+    if (__builtin_expect(p->carried, 0)) { /* the held event it carries, first */
+        p->carried = false;
+        p->held_fn(eng, p->held_arg, p->held_data);
+    }
+    resume(eng, p);
 }
 
 /* Event: wake a process after a poll that found nothing. A separate
@@ -154,6 +177,7 @@ sim_proc *sim_spawn(sim_engine *eng, const char *name, sim_proc_fn body, void *a
         eng->procs = realloc(eng->procs, (size_t)eng->procs_cap * sizeof *eng->procs);
         if (!eng->procs) sim_no_memory("the process table");
     }
+    if (eng->nprocs >= SIM_MAX_PROCS) sim_fatal("more than %d processes", SIM_MAX_PROCS);
     p->index = eng->nprocs;
     eng->procs[eng->nprocs++] = p;
     sim_push_resume(eng, p, start, sim_ev_start, NULL);
@@ -204,6 +228,32 @@ void sim_sync(sim_proc *p) {
 bool sim_run_ahead(sim_proc *p, sim_time safe_until) {
     must_be_current(p, "sim_run_ahead");
     return p->clock < safe_until && !p->poll_pending && !p->eng->hooked;
+}
+
+/* Run fn at the place a sync at the local clock would resume p. The
+ * event is held in p until p yields or schedules ahead again: a sync at
+ * that same place then carries it (turn), one event instead of two. */
+void sim_schedule_ahead(sim_proc *p, sim_event_fn fn, void *arg, uint64_t data) {
+    must_be_current(p, "sim_schedule_ahead");
+    sim_engine *eng = p->eng;
+    if (p->clock <= eng->now)
+        sim_fatal("process '%s' scheduled ahead at its clock %lld ps, not after now (%lld ps)",
+                  p->name, (long long)p->clock, (long long)eng->now);
+    if (!fn) sim_fatal("event scheduled with no function");
+    if (p->holding) release_held(p);
+    if (p->ahead_t != p->clock) {
+        p->ahead_t = p->clock;
+        p->ahead_sub = 0;
+    }
+    if (p->ahead_sub == UINT32_MAX)
+        sim_fatal("process '%s' scheduled over 2^32 events ahead at %lld ps", p->name,
+                  (long long)p->clock);
+    p->held_rank = sim_rank_own(p, p->clock);
+    p->held_fn = fn;
+    p->held_arg = arg;
+    p->held_data = data;
+    p->holding = true;
+    p->ahead_sub++;
 }
 
 /* Yield until the engine reaches t <= the local clock, keeping the clock

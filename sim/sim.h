@@ -2,9 +2,10 @@
  *
  * Time is an int64 count of picoseconds. Events run in time order; at
  * equal times, events scheduled earlier first (in scheduling order), then
- * process wakes scheduled earlier (in spawn order), then what was
- * scheduled at that very time (in scheduling order). A run is a pure
- * function of what was scheduled.
+ * process wakes scheduled earlier (in spawn order; a process's events
+ * scheduled ahead right before its wake), then what was scheduled at that
+ * very time (in scheduling order). A run is a pure function of what was
+ * scheduled.
  * Simulated processes are coroutines: a process charges compute time to its
  * own clock without yielding (sim_charge) and yields only to interact
  * (sim_sync, sim_sleep_until, sim_wait). The engine knows nothing of meshes,
@@ -144,6 +145,16 @@ bool sim_run_ahead(sim_proc *p, sim_time safe_until);
  * skipped under sim_run_ahead: what it does next happens at simulated time
  * t, as it would have there, and its clock stays where it was. */
 void sim_sync_to(sim_proc *p, sim_time t);
+/* [proc] Instead of a sync at the local clock (after now) whose turn
+ * would begin with work that is not the process's own (a message handed
+ * to the network): fn(eng, arg, data) runs at the place that sync would
+ * resume p (sim_place_sync), and p carries on ahead, as under
+ * sim_run_ahead, which must have allowed it. Several calls at one clock
+ * run in the order made, and p's own sync or wake at that time comes
+ * after them; a sync of p right after the last one, at the same clock,
+ * runs it at the start of its turn (one event, the same order). fn may
+ * touch only what p's turn would have. */
+void sim_schedule_ahead(sim_proc *p, sim_event_fn fn, void *arg, uint64_t data);
 /* [proc] Sleep until absolute time t (no-op if t <= local clock). */
 void sim_sleep_until(sim_proc *p, sim_time t);
 /* [proc] A sync after a poll that found nothing: no progress was made.

@@ -33,6 +33,8 @@ struct sim_proc {
     bool signalled;      /* how the last sim_wait ended */
     bool poll_pending;   /* sim_poll_charge since the last real work:
                             the next sync is a fruitless poll's wake */
+    bool holding;        /* an event scheduled ahead is held (held_fn) */
+    bool carried;        /* the next wake runs the held event first   */
     const char *why_ref; /* sim_poll_charge's text, kept by reference
                             (copying it would touch two more lines per
                             poll); NULL: why[] holds the text */
@@ -44,6 +46,13 @@ struct sim_proc {
     sim_cond *cond; /* the condition waited on (SIM_P_WAITING) */
     sim_proc *wprev, *wnext;
     sim_event_id timeout; /* pending timeout of the current wait, or 0 */
+    sim_time ahead_t;     /* the time of its latest sim_schedule_ahead */
+    uint32_t ahead_sub;   /* its events scheduled ahead at ahead_t      */
+    /* the latest of them, held until p yields (sim_schedule_ahead) */
+    sim_event_fn held_fn;
+    void *held_arg;
+    uint64_t held_data;
+    uint64_t held_rank;
     sim_stack stack;
     char why[SIM_WHY_BYTES];
 };
@@ -81,10 +90,15 @@ struct sim_engine {
  * when they were scheduled, so that a process that carries on ahead of
  * the clock (sim_run_ahead) and schedules its next wake earlier than it
  * would have changes nothing in the order. Ranks: the band in the top two
- * bits, then a sequence number or the process index. */
-#define SIM_RANK_EARLIER 0ull
-#define SIM_RANK_RESUME  (1ull << 62)
-#define SIM_RANK_SAME    (2ull << 62)
+ * bits, then a sequence number, or the process index and, below it, how
+ * many of the process's own events (sim_schedule_ahead) come before at
+ * that time. */
+#define SIM_RANK_EARLIER  0ull
+#define SIM_RANK_RESUME   (1ull << 62)
+#define SIM_RANK_SAME     (2ull << 62)
+#define SIM_RANK_SUB_BITS 32
+/* Processes a run may spawn: their index fits above the sub-rank. */
+#define SIM_MAX_PROCS (1 << (62 - SIM_RANK_SUB_BITS - 1))
 
 /* Rank of an event at time t scheduled with sim_schedule now. */
 static inline uint64_t sim_rank_event(sim_engine *eng, sim_time t) {
@@ -92,10 +106,16 @@ static inline uint64_t sim_rank_event(sim_engine *eng, sim_time t) {
     return t > eng->now ? SIM_RANK_EARLIER | seq : SIM_RANK_SAME | seq;
 }
 
+/* p's rank in the resumption band at time t: its index, then the events
+ * it has scheduled ahead at t (sim_schedule_ahead), which come first. */
+static inline uint64_t sim_rank_own(const sim_proc *p, sim_time t) {
+    uint64_t sub = t == p->ahead_t ? p->ahead_sub : 0;
+    return SIM_RANK_RESUME | (uint64_t)p->index << SIM_RANK_SUB_BITS | sub;
+}
+
 /* Rank of process p's resumption at time t, scheduled now. */
 static inline uint64_t sim_rank_resume(sim_engine *eng, const sim_proc *p, sim_time t) {
-    return t > eng->now ? SIM_RANK_RESUME | (uint64_t)p->index
-                        : SIM_RANK_SAME | sim_queue_next_seq(&eng->q);
+    return t > eng->now ? sim_rank_own(p, t) : SIM_RANK_SAME | sim_queue_next_seq(&eng->q);
 }
 
 /* Schedule process p's resumption fn at t. `stack` is where p's saved

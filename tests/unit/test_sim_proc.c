@@ -120,6 +120,67 @@ Test(sim_proc, a_sync_resumes_at_the_place_it_was_told) {
     sim_destroy(eng);
 }
 
+/* sim_schedule_ahead: b's events at 10 run where its sync at 10 would
+ * resume it (after a, index 0, before c, index 2; after an event
+ * scheduled for 10 earlier, before one scheduled at 10 itself), in the
+ * order made; b's sync right after them at the same clock carries the
+ * last one (one event fewer); one made at 15 and left behind by a sync
+ * at 20 runs at 15 on its own. */
+static void ahead_a(sim_proc *p, void *arg) {
+    (void)arg;
+    sim_charge(p, 10);
+    sim_sync(p);
+    note("a");
+    sim_schedule(sim_proc_engine(p), 10, event_note, "s", 0);
+}
+
+static void ahead_b(sim_proc *p, void *arg) {
+    (void)arg;
+    sim_charge(p, 10);
+    sim_schedule_ahead(p, event_note, "b1", 0);
+    sim_schedule_ahead(p, event_note, "b2", 0);
+    sim_sync(p);
+    note("b");
+    sim_charge(p, 5);
+    sim_schedule_ahead(p, event_note, "b15", 0);
+    sim_charge(p, 5);
+    sim_sync(p);
+    note("b20");
+}
+
+static void ahead_c(sim_proc *p, void *arg) {
+    (void)arg;
+    sim_charge(p, 10);
+    sim_sync(p);
+    note("c");
+}
+
+Test(sim_proc, events_scheduled_ahead_run_at_the_place_of_the_sync) {
+    order[0] = 0;
+    sim_engine *eng = sim_create(NULL);
+    sim_spawn(eng, "a", ahead_a, NULL, 0);
+    sim_spawn(eng, "b", ahead_b, NULL, 0);
+    sim_spawn(eng, "c", ahead_c, NULL, 0);
+    sim_schedule(eng, 10, event_note, "e", 0);
+    cr_assert_eq(sim_run(eng), SIM_DONE, "%s", sim_report(eng));
+    cr_assert_str_eq(order, "e a b1 b2 b c s b15 b20 ");
+    /* 3 starts, e, a, b1, b (with b2), c, s, b15, b20 */
+    cr_assert_eq(sim_events_executed(eng), 11, "the sync carried b2: %llu events",
+                 (unsigned long long)sim_events_executed(eng));
+    sim_destroy(eng);
+}
+
+static void ahead_at_now(sim_proc *p, void *arg) {
+    (void)arg;
+    sim_schedule_ahead(p, event_note, "x", 0);
+}
+
+Test(sim_proc, scheduling_ahead_at_the_engine_clock_exits_1, .exit_code = 1) {
+    sim_engine *eng = sim_create(NULL);
+    sim_spawn(eng, "p", ahead_at_now, NULL, 0);
+    sim_run(eng);
+}
+
 static void named(sim_proc *p, void *arg) {
     (void)arg;
     char buf[32];
