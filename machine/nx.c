@@ -20,6 +20,12 @@
 #include <string.h>
 
 #define MAX_STATES 32
+/* Sends a node may make ahead of the engine before it takes a turn again
+ * (start_send): each is a message the host holds from the call on, where
+ * with the turn it would hold it from the engine's arrival there. More
+ * saves few turns and costs host memory (a 16,384-node Tree DPFSL frame:
+ * 812 MB at 4, 838 MB at 8, 1.2 GB unbounded; docs/performance.md). */
+#define SENDS_AHEAD 4
 
 typedef struct nx_msg nx_msg;
 typedef struct nx_req nx_req;
@@ -115,7 +121,9 @@ struct nx_node {
     uint64_t info_count;
     size_t info_host;
     void *take_buf;
-    void *giving; /* an NX_GIVE payload while its send catches up */
+    void *giving;           /* an NX_GIVE payload while its send catches up */
+    int sends_ahead;        /* made ahead and maybe not yet handed over, */
+    sim_time ahead_sent_at; /* the latest of them at this clock          */
     size_t take_bytes;
     char probe_why[48]; /* "iprobe(...)", formatted once for a
                            polling loop (see probe_why_type)      */
@@ -673,6 +681,20 @@ static void on_delivered(net_transfer *t, sim_time at, void *owner) {
 
 /* ---- sends ---------------------------------------------------------- */
 
+/* Offer a message to the network now: from then on it is live (iprobe's
+ * "no message anywhere" counts it). */
+static void hand_over(machine *m, nx_msg *msg) {
+    m->live++;
+    net_send(m->net, &msg->xfer);
+}
+
+/* Event: a send made ahead of the engine reaches the network, at the
+ * place of the sync it skipped (start_send). */
+static void ev_hand_over(sim_engine *eng, void *arg, uint64_t data) {
+    (void)eng;
+    hand_over(arg, (nx_msg *)(uintptr_t)data);
+}
+
 /* Charge the send software, catch up, and offer the message to the
  * network; `r` (may be NULL) completes at injection. */
 static void start_send(nx_node *n, nx_req *r, long id, long type, void *buf, size_t host_bytes,
@@ -695,11 +717,23 @@ static void start_send(nx_node *n, nx_req *r, long id, long type, void *buf, siz
                   (long long)quiet_of(&m->quiet, n->rank));
     if (sys) nx_cpu(n, m->cfg.nx.gsync_stage);
     else nx_cpu(n, m->cfg.nx.send_overhead + m->cfg.nx.send_byte * sim_bytes);
-    /* the machine holds a given payload from the call on: a run stopped
-     * while the send catches up frees it with the machine */
-    n->giving = flags & NX_GIVE ? buf : NULL;
-    catch_up(n);
-    n->giving = NULL;
+    /* The send reads nothing the network has done: an isend ahead of the
+     * engine hands the message over in an event at the place the node's
+     * sync would have resumed it, and the node goes on without the turn
+     * (a csend waits at once, and takes the turn then). Otherwise the
+     * machine holds a given payload from the call on: a run stopped while
+     * the send catches up frees it with the machine. */
+    if (sim_now(m->eng) >= n->ahead_sent_at) n->sends_ahead = 0; /* all handed over */
+    bool ahead =
+        id && n->sends_ahead < SENDS_AHEAD && sim_clock(n->proc) > sim_now(m->eng) && skip_sync(n);
+    if (ahead) {
+        n->sends_ahead++;
+        n->ahead_sent_at = sim_clock(n->proc);
+    } else {
+        n->giving = flags & NX_GIVE ? buf : NULL;
+        catch_up(n);
+        n->giving = NULL;
+    }
 
     nx_msg *msg = new_msg(m);
     if (!msg) sim_no_memory("a message of node %d", n->rank);
@@ -718,7 +752,6 @@ static void start_send(nx_node *n, nx_req *r, long id, long type, void *buf, siz
     } else if (flags & NX_GIVE) {
         free(buf);
     }
-    m->live++;
 
     if (r) {
         r->kind = REQ_SEND;
@@ -742,7 +775,8 @@ static void start_send(nx_node *n, nx_req *r, long id, long type, void *buf, siz
         msg->seq = ++m->obs_seq;
         observe(m, NX_EV_SEND, msg, sim_clock(n->proc));
     }
-    net_send(m->net, &msg->xfer);
+    if (ahead) sim_schedule_ahead(n->proc, ev_hand_over, m, (uint64_t)(uintptr_t)msg);
+    else hand_over(m, msg);
 }
 
 /* Blocking send with separate host and simulated sizes (NX_COPY/NX_GIVE);

@@ -730,3 +730,53 @@ Test(machine_nx, a_receive_of_a_message_already_there_skips_its_turn_and_changes
     cr_assert_eq(ev[NO_RUN_AHEAD], ev[HOOKED]);
     cr_assert_lt(ev[AHEAD], ev[HOOKED], "the receives took no turn");
 }
+
+/* ---- a send made ahead of the engine (no turn) ---------------------- */
+
+typedef struct ahead_log {
+    int from[2];     /* node 1: who sent the first and the second */
+    sim_time got[2]; /* node 1's clock after each receive         */
+    sim_time clock[3];
+} ahead_log;
+
+/* Nodes 0 and 2 send to node 1 between them at the same simulated time,
+ * both after computing ahead of the engine: node 0 with an isend (handed
+ * to the network in an event at the place its sync would have had; its
+ * crecv's sync, later, does not carry it), node 2 with a csend (a turn). By the tie rule node 0 (spawned first) reaches the network
+ * first, and its message holds node 1's ejection channel while node 2's
+ * waits; handed over anywhere else in the order, node 2's would come
+ * first. */
+static void send_ahead_prog(nx_node *me, void *arg) {
+    ahead_log *log = arg;
+    int r = nx_mynode(me);
+    char data[2000] = {0};
+    nx_charge_cycles(me, 100);
+    if (r == 0) {
+        long id = nx_isend(me, 3, data, 2000, 1);
+        nx_charge_cycles(me, 10);
+        nx_crecv(me, 4, data, sizeof data);
+        nx_msgwait(me, id);
+    } else if (r == 2) {
+        nx_csend(me, 3, data, 2000, 1);
+    } else {
+        for (int k = 0; k < 2; k++) {
+            nx_crecv(me, 3, data, sizeof data);
+            log->from[k] = nx_infonode(me);
+            log->got[k] = nx_clock(me);
+        }
+        nx_csend(me, 4, data, 0, 0);
+    }
+    log->clock[r] = nx_clock(me);
+}
+
+Test(machine_nx, an_isend_ahead_of_the_engine_reaches_the_network_where_its_turn_would) {
+    static ahead_log logs[3];
+    uint64_t ev[3];
+    run_three_ways(send_ahead_prog, logs, sizeof *logs, 3, ev);
+    const ahead_log *ahead = &logs[AHEAD];
+    cr_assert_eq(ahead->from[0], 0, "node 0's message first");
+    cr_assert_eq(ahead->from[1], 2);
+    cr_assert_lt(ahead->got[0], ahead->got[1]);
+    cr_assert_leq(ev[AHEAD], ev[HOOKED], "%llu events ahead, %llu with every turn",
+                  (unsigned long long)ev[AHEAD], (unsigned long long)ev[HOOKED]);
+}
