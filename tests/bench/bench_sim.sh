@@ -15,8 +15,9 @@
 # <= 15), with the events the engine counted per simulated message for
 # both frames: what grows with P when the host cost per message does.
 # With BENCH_HUGE=1, last a 16,384-node frame on the hypothetical 128x128
-# mesh (machine/delta-128x128.ini), once, against the same render (target
-# <= 150) with its peak memory (target < 1 GiB).
+# mesh (machine/delta-128x128.ini), best of BENCH_HUGE_ROUNDS (default 3),
+# against the same render (target <= 150) with its peak memory (target
+# < 1 GiB).
 set -u
 DS=${DS:-./deltasim}
 rounds=${BENCH_ROUNDS:-5}
@@ -74,14 +75,24 @@ if [ "${BENCH_HUGE:-0}" = 1 ]; then
     huge_machine=$(dirname "$0")/../../machine/delta-128x128.ini
     huge_json=$("$DS" run tree --procs 16384 --scheme dpfsl --machine "$huge_machine" --json) ||
         exit 1
-    huge_s=$(bench_wall "run 16384" "$DS" run tree --procs 16384 --scheme dpfsl \
-        --machine "$huge_machine" --json) || exit 1
+    huge_rounds=${BENCH_HUGE_ROUNDS:-3}
+    case $huge_rounds in '' | *[!0-9]* | 0)
+        echo "bench-sim: BENCH_HUGE_ROUNDS must be 1 or more" >&2
+        exit 2
+        ;;
+    esac
+    huge_s=
+    for ((r = 0; r < huge_rounds; r++)); do
+        t=$(bench_wall "run 16384" "$DS" run tree --procs 16384 --scheme dpfsl \
+            --machine "$huge_machine" --json) || exit 1
+        huge_s=$(bench_best "$huge_s" "$t")
+    done
     huge_events=$(field events "$huge_json")
     huge_per_msg=$(awk -v e="$huge_events" -v m="$(field messages "$huge_json")" \
         'BEGIN { printf "%.1f", e / m }')
     huge_ratio=$(awk -v a="$huge_s" -v b="$render_s" 'BEGIN { printf "%.1f", a / b }')
     huge_mib=$(awk -v m="$(field host_peak_rss_mb "$huge_json")" 'BEGIN { printf "%.0f", m }')
-    echo "run tree, 16384 nodes (hypothetical 128x128 mesh), dpfsl, once:"
+    echo "run tree, 16384 nodes (hypothetical 128x128 mesh), dpfsl, best of $huge_rounds:"
     echo "  $huge_s s host ($huge_events events, $huge_per_msg a message), ratio to render $huge_ratio (target <= 150),"
     echo "  peak memory $huge_mib MB (target < 1024)"
 fi
