@@ -67,7 +67,8 @@ while kill -0 $parent 2>/dev/null; do
 done
 wait $parent 2>/dev/null
 expect_eq killed_many_exit "$?" 1
-expect_match killed_many_kept "$work/many.csv" '^teapot,dpf,256,[^,]*,[^,]*,[^,]*,[^,]*,(yes|no),.*,16x16,[0-9]'
+# (whichever cell finished first: under load it need not be the smallest)
+expect_match killed_many_kept "$work/many.csv" '^teapot,dpfl?,(256|512),[^,]*,[^,]*,[^,]*,[^,]*,(yes|no),.*,16x(16|32),[0-9]'
 expect_match killed_many_marked "$work/many.csv" ',failed,.*,,,,$'
 expect_match killed_many_named "$work/many.err" 'P=[0-9]+: its worker was killed by signal 9 \(Killed: out of host memory, perhaps\)$'
 expect_match killed_many_summary "$work/many.err" 'cells failed.*the others are written, these marked failed'
