@@ -4,10 +4,11 @@
  * node's local clock (catch_up), so that what it sees is the network at
  * the simulated time of the call; sim_wait does not yield when the clock
  * equals now, so "check, then wait" cannot miss a wake-up; a call whose
- * answer is known already skips it (skip_sync). Network
- * callbacks (delivery at the receiver, injection at the sender) run in
- * events and only move messages between queues, mark requests done and
- * signal the node's condition.
+ * answer is known already skips it (skip_sync), and so does an isend,
+ * whose message reaches the network in an event at the skipped sync's
+ * place (start_send). Network callbacks (delivery at the receiver,
+ * injection at the sender) run in events and only move messages between
+ * queues, mark requests done and signal the node's condition.
  */
 #include "machine/nx.h"
 #include "machine/pool.h"
