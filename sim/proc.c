@@ -88,10 +88,12 @@ static inline void resume(sim_engine *eng, sim_proc *p) {
 /* Hand the CPU back to the engine; returns when an event resumes p. */
 static inline void yield(sim_proc *p) { sim_ctx_switch(&p->ctx, &p->eng->main_ctx); }
 
-/* Push p's held event (sim_schedule_ahead) into the queue at its place. */
+/* Push p's held event (sim_schedule_ahead) into the queue at its place:
+ * the last of p's events at ahead_t, one below the rank p's own
+ * resumption there would now take. */
 static void release_held(sim_proc *p) {
-    sim_queue_push_ranked(&p->eng->q, p->ahead_t, p->held_rank, p->held_fn, p->held_arg,
-                          p->held_data);
+    sim_queue_push_ranked(&p->eng->q, p->ahead_t, sim_rank_own(p, p->ahead_t) - 1, p->held_fn,
+                          p->held_arg, p->held_data);
     p->holding = false;
 }
 
@@ -248,7 +250,6 @@ void sim_schedule_ahead(sim_proc *p, sim_event_fn fn, void *arg, uint64_t data) 
     if (p->ahead_sub == UINT32_MAX)
         sim_fatal("process '%s' scheduled over 2^32 events ahead at %lld ps", p->name,
                   (long long)p->clock);
-    p->held_rank = sim_rank_own(p, p->clock);
     p->held_fn = fn;
     p->held_arg = arg;
     p->held_data = data;

@@ -52,7 +52,6 @@ struct sim_proc {
     sim_event_fn held_fn;
     void *held_arg;
     uint64_t held_data;
-    uint64_t held_rank;
     sim_stack stack;
     char why[SIM_WHY_BYTES];
 };
